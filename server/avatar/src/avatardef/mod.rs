@@ -1,0 +1,1 @@
+//! The avatardef binary (being built).

@@ -1,0 +1,329 @@
+//! CAS JSON, the frame format of JASigning's Animgen (`-interface CAS2.1 -filetype JSON`).
+//!
+//! A list of signs, each with its frames; every frame lists all bones (`trans` in metres,
+//! `rot` the full local quaternion x, y, z, w); the first frame of the clip lists every morph,
+//! later frames only the non-zero ones. Numbers are rounded to 5 decimals, times are integer
+//! milliseconds. Morph names are cut to 4 characters, as Animgen's 4cc ids are.
+
+use std::io::{self, Write};
+
+use serde::{Deserialize, Serialize};
+
+use crate::{Clip, Pose};
+
+/// One sign of a CAS document, as read back.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct CasSign {
+    pub sign_index: usize,
+    pub gloss: String,
+    pub base_frame_index: usize,
+    pub frames: Vec<CasFrame>,
+}
+
+/// One frame of a CAS document.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CasFrame {
+    pub time: f64,
+    pub duration: f64,
+    pub morphs: Vec<CasMorph>,
+    pub bones: Vec<CasBone>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CasMorph {
+    pub id4cc: String,
+    pub amount: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CasBone {
+    pub id4cc: String,
+    pub trans: [f64; 3],
+    pub rot: [f64; 4],
+}
+
+/// Parse a CAS JSON document.
+pub fn from_json(text: &str) -> Result<Vec<CasSign>, serde_json::Error> {
+    serde_json::from_str(text)
+}
+
+/// Write `clip` sampled at `fps` as CAS JSON.
+pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
+    let fps = if fps.is_finite() && fps > 0.0 { fps } else { 25.0 };
+    let count = clip.frame_count(fps);
+    let mut frames = clip.frames(fps);
+    let mut pose = Pose::default();
+    let mut buf = Vec::with_capacity(64 * 1024);
+    let names: Vec<&str> = clip.morphs.iter().map(|m| cut4(&m.morph)).collect();
+    let trans: Vec<String> = clip
+        .bones
+        .iter()
+        .map(|b| {
+            let mut s = String::new();
+            let t = b.rest_translation;
+            for (i, v) in [t.x, t.y, t.z].into_iter().enumerate() {
+                if i > 0 {
+                    s.push(',');
+                }
+                push_fixed5(&mut s, v);
+            }
+            s
+        })
+        .collect();
+
+    // Frame i belongs to the last sign that has started by its time; signs without frames
+    // still appear, so sign indices stay those of the document.
+    let starts: Vec<usize> = clip
+        .signs
+        .iter()
+        .map(|s| ((s.start * fps - 1e-3).ceil().max(0.0) as usize).min(count))
+        .collect();
+    let sign_count = clip.signs.len().max(1);
+    buf.push(b'[');
+    let mut frame_index = 0usize;
+    let mut text = String::with_capacity(8 * 1024);
+    for sign in 0..sign_count {
+        let first = if sign == 0 { 0 } else { starts[sign].max(frame_index) };
+        let end = if sign + 1 < sign_count {
+            starts[sign + 1].max(first)
+        } else {
+            count
+        };
+        let gloss = clip.signs.get(sign).map_or("unknown", |s| s.gloss.as_str());
+        if sign > 0 {
+            buf.push(b',');
+        }
+        buf.extend_from_slice(b"{\"signIndex\":");
+        buf.extend_from_slice(sign.to_string().as_bytes());
+        buf.extend_from_slice(b",\"gloss\":");
+        serde_json::to_writer(&mut buf, gloss).map_err(io::Error::other)?;
+        buf.extend_from_slice(b",\"baseFrameIndex\":");
+        buf.extend_from_slice(first.to_string().as_bytes());
+        buf.extend_from_slice(b",\"frames\":[\n");
+        while frame_index < end {
+            let Some((index, _)) = frames.next_into(&mut pose) else {
+                break;
+            };
+            text.clear();
+            if index > first {
+                text.push_str(",\n");
+            }
+            let time_ms = (index as f64 * 1000.0 / fps as f64).round() as i64;
+            let next_ms = ((index + 1) as f64 * 1000.0 / fps as f64).round() as i64;
+            text.push_str("{\"time\":");
+            text.push_str(&time_ms.to_string());
+            text.push_str(",\"duration\":");
+            text.push_str(&(next_ms - time_ms).to_string());
+            text.push_str(",\"morphs\":[");
+            let mut firstm = true;
+            for (name, &w) in names.iter().zip(&pose.morph_weights) {
+                if index == 0 || round5(w) != 0 {
+                    if !firstm {
+                        text.push(',');
+                    }
+                    firstm = false;
+                    text.push_str("{\"id4cc\":\"");
+                    push_json_escaped(&mut text, name);
+                    text.push_str("\",\"amount\":");
+                    push_fixed5(&mut text, w);
+                    text.push('}');
+                }
+            }
+            text.push_str("],\"bones\":[");
+            for (i, (b, q)) in clip.bones.iter().zip(&pose.rotations).enumerate() {
+                if i > 0 {
+                    text.push(',');
+                }
+                text.push_str("{\"id4cc\":\"");
+                push_json_escaped(&mut text, cut4(&b.bone));
+                text.push_str("\",\"trans\":[");
+                text.push_str(&trans[i]);
+                text.push_str("],\"rot\":[");
+                for (k, v) in [q.x, q.y, q.z, q.w].into_iter().enumerate() {
+                    if k > 0 {
+                        text.push(',');
+                    }
+                    push_fixed5(&mut text, v);
+                }
+                text.push_str("]}");
+            }
+            text.push_str("]}");
+            buf.extend_from_slice(text.as_bytes());
+            frame_index += 1;
+            if buf.len() > 60 * 1024 {
+                out.write_all(&buf)?;
+                buf.clear();
+            }
+        }
+        buf.extend_from_slice(b"]}");
+    }
+    buf.extend_from_slice(b"]\n");
+    out.write_all(&buf)
+}
+
+/// Write `clip` as CAS JSON into a string.
+pub fn to_json(clip: &Clip, fps: f32) -> String {
+    let mut out = Vec::new();
+    // Writing to a Vec cannot fail.
+    let _ = write(clip, fps, &mut out);
+    String::from_utf8(out).unwrap_or_default()
+}
+
+fn cut4(name: &str) -> &str {
+    match name.char_indices().nth(4) {
+        Some((i, _)) => &name[..i],
+        None => name,
+    }
+}
+
+fn round5(v: f32) -> i64 {
+    if v.is_finite() {
+        (v as f64 * 1e5).round() as i64
+    } else {
+        0
+    }
+}
+
+/// `v` rounded to 5 decimals, shortest form ("0.70733", "1.0", "-0.5"), without going through
+/// float formatting: the hot loop of CAS output.
+fn push_fixed5(s: &mut String, v: f32) {
+    let n = round5(v);
+    if n < 0 {
+        s.push('-');
+    }
+    let a = n.unsigned_abs();
+    let int = a / 100_000;
+    let mut frac = a % 100_000;
+    s.push_str(itoa_u64(int).as_str());
+    s.push('.');
+    if frac == 0 {
+        s.push('0');
+        return;
+    }
+    let mut digits = 5;
+    while frac % 10 == 0 {
+        frac /= 10;
+        digits -= 1;
+    }
+    let f = itoa_u64(frac);
+    for _ in f.len()..digits {
+        s.push('0');
+    }
+    s.push_str(f.as_str());
+}
+
+/// A small stack buffer for an unsigned integer's decimal digits.
+struct Digits {
+    buf: [u8; 20],
+    start: usize,
+}
+
+impl Digits {
+    fn as_str(&self) -> &str {
+        // Only ASCII digits are ever written.
+        std::str::from_utf8(&self.buf[self.start..]).unwrap_or("0")
+    }
+    fn len(&self) -> usize {
+        self.buf.len() - self.start
+    }
+}
+
+fn itoa_u64(mut v: u64) -> Digits {
+    let mut d = Digits { buf: [0; 20], start: 20 };
+    loop {
+        d.start -= 1;
+        d.buf[d.start] = b'0' + (v % 10) as u8;
+        v /= 10;
+        if v == 0 {
+            break;
+        }
+    }
+    d
+}
+
+fn push_json_escaped(s: &mut String, name: &str) {
+    for c in name.chars() {
+        match c {
+            '"' => s.push_str("\\\""),
+            '\\' => s.push_str("\\\\"),
+            c if (c as u32) < 0x20 => s.push_str(&format!("\\u{:04x}", c as u32)),
+            c => s.push(c),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::{Quat, Vec3};
+
+    use super::*;
+    use crate::{BoneTrack, Curve, MorphTrack, SignSpan};
+
+    #[test]
+    fn fixed5_formats_like_animgen() {
+        let cases = [
+            (0.0, "0.0"),
+            (1.0, "1.0"),
+            (0.707_33, "0.70733"),
+            (-0.5, "-0.5"),
+            (0.000_004, "0.0"),
+            (0.000_01, "0.00001"),
+            (-0.151_13, "-0.15113"),
+            (12.25, "12.25"),
+        ];
+        for (v, want) in cases {
+            let mut s = String::new();
+            push_fixed5(&mut s, v);
+            assert_eq!(s, want, "{v}");
+        }
+    }
+
+    #[test]
+    fn written_cas_reads_back_with_signs_frames_and_morph_rule() {
+        let clip = Clip {
+            bones: vec![
+                BoneTrack {
+                    bone: "ROOT".into(),
+                    rest_translation: Vec3::ZERO,
+                    rotation: Curve::constant(Quat::from_rotation_z(std::f32::consts::FRAC_PI_2)),
+                },
+                BoneTrack {
+                    bone: "SPI2".into(),
+                    rest_translation: Vec3::new(0.15113, 0.0, 0.0),
+                    rotation: Curve::new(vec![0.0, 1.0], vec![Quat::IDENTITY, Quat::from_rotation_x(0.5)])
+                        .unwrap(),
+                },
+            ],
+            morphs: vec![
+                MorphTrack { morph: "aaa".into(), weight: Curve::constant(0.0) },
+                MorphTrack {
+                    morph: "jawdrop".into(),
+                    weight: Curve::new(vec![0.5, 0.6], vec![0.0, 0.8]).unwrap(),
+                },
+            ],
+            signs: vec![
+                SignSpan { gloss: "zero \"0\"".into(), start: 0.0, end: 0.6 },
+                SignSpan { gloss: "one".into(), start: 0.6, end: 1.2 },
+            ],
+            duration: 1.2,
+        };
+        let signs = from_json(&to_json(&clip, 25.0)).unwrap();
+        assert_eq!(signs.len(), 2);
+        assert_eq!(signs[0].gloss, "zero \"0\"");
+        assert_eq!(signs[0].frames.len(), 15);
+        assert_eq!(signs[1].base_frame_index, 15);
+        assert_eq!(signs[1].frames.len(), 15);
+        assert_eq!(signs[1].frames[0].time, 600.0);
+        assert!(signs.iter().flat_map(|s| &s.frames).all(|f| f.duration == 40.0));
+        let first = &signs[0].frames[0];
+        assert_eq!(first.morphs.len(), 2, "first frame lists every morph");
+        assert_eq!(first.morphs[1].id4cc, "jawd", "names are cut to 4 characters");
+        assert_eq!(first.bones[0].rot, [0.0, 0.0, 0.70711, 0.70711]);
+        assert_eq!(first.bones[1].trans, [0.15113, 0.0, 0.0]);
+        assert!(signs[0].frames[1].morphs.is_empty(), "zero morphs are left out later");
+        let late = &signs[1].frames[5];
+        assert_eq!(late.morphs.len(), 1);
+        assert_eq!(late.morphs[0].amount, 0.8);
+    }
+}

@@ -1,0 +1,185 @@
+//! Keyframed curves: the one primitive every track is made of.
+
+use glam::{Quat, Vec3};
+
+use crate::ClipError;
+
+/// How a value moves between two keys.
+pub trait Interpolate: Copy {
+    /// The value a fraction `s` (0..=1) of the way from `a` to `b`.
+    fn interpolate(a: Self, b: Self, s: f32) -> Self;
+}
+
+impl Interpolate for f32 {
+    #[inline]
+    fn interpolate(a: Self, b: Self, s: f32) -> Self {
+        a + (b - a) * s
+    }
+}
+
+impl Interpolate for Vec3 {
+    #[inline]
+    fn interpolate(a: Self, b: Self, s: f32) -> Self {
+        a.lerp(b, s)
+    }
+}
+
+impl Interpolate for Quat {
+    /// Normalised linear interpolation on the short arc: keys are dense enough that nlerp's
+    /// speed error is far below what a viewer sees, and it costs a fraction of slerp.
+    #[inline]
+    fn interpolate(a: Self, b: Self, s: f32) -> Self {
+        let b = if a.dot(b) < 0.0 { -b } else { b };
+        a.lerp(b, s).normalize()
+    }
+}
+
+/// A curve of keys at strictly increasing times (seconds), linearly interpolated and held
+/// constant before the first and after the last key.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Curve<T> {
+    times: Vec<f32>,
+    values: Vec<T>,
+}
+
+impl<T: Interpolate> Curve<T> {
+    /// A curve with one value for all time.
+    pub fn constant(value: T) -> Self {
+        Self {
+            times: vec![0.0],
+            values: vec![value],
+        }
+    }
+
+    /// A curve through the given keys. Times must be finite and strictly increasing, and there
+    /// must be as many values as times, at least one.
+    pub fn new(times: Vec<f32>, values: Vec<T>) -> Result<Self, ClipError> {
+        if times.is_empty() || times.len() != values.len() {
+            return Err(ClipError::KeyCount {
+                times: times.len(),
+                values: values.len(),
+            });
+        }
+        for (i, w) in times.windows(2).enumerate() {
+            if !(w[0] < w[1]) {
+                return Err(ClipError::KeyOrder { index: i + 1 });
+            }
+        }
+        if let Some(index) = times.iter().position(|t| !t.is_finite()) {
+            return Err(ClipError::KeyOrder { index });
+        }
+        Ok(Self { times, values })
+    }
+
+    /// Key times in seconds.
+    pub fn times(&self) -> &[f32] {
+        &self.times
+    }
+
+    /// Key values, one per time.
+    pub fn values(&self) -> &[T] {
+        &self.values
+    }
+
+    /// True when the curve has a single key (it never changes).
+    pub fn is_constant(&self) -> bool {
+        self.times.len() == 1
+    }
+
+    /// The value at time `t` (seconds).
+    pub fn sample(&self, t: f32) -> T {
+        // partition_point: index of the first key after t.
+        let next = self.times.partition_point(|&k| k <= t);
+        self.between(next, t)
+    }
+
+    /// The value at time `t`, starting the key search at `cursor` and leaving it there for the
+    /// next call. Sampling forward in time this is O(1) per call.
+    #[inline]
+    pub fn sample_from(&self, t: f32, cursor: &mut usize) -> T {
+        let n = self.times.len();
+        if n == 1 {
+            return self.values[0];
+        }
+        let mut next = (*cursor).min(n);
+        if next > 0 && self.times[next - 1] > t {
+            // Went backwards: search again.
+            next = self.times.partition_point(|&k| k <= t);
+        } else {
+            while next < n && self.times[next] <= t {
+                next += 1;
+            }
+        }
+        *cursor = next;
+        self.between(next, t)
+    }
+
+    #[inline]
+    fn between(&self, next: usize, t: f32) -> T {
+        if next == 0 {
+            return self.values[0];
+        }
+        if next >= self.times.len() {
+            return self.values[self.values.len() - 1];
+        }
+        let (t0, t1) = (self.times[next - 1], self.times[next]);
+        let s = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
+        T::interpolate(self.values[next - 1], self.values[next], s)
+    }
+
+    /// Time of the last key.
+    pub fn end(&self) -> f32 {
+        self.times[self.times.len() - 1]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn linear_between_keys_and_held_outside() {
+        let c = Curve::new(vec![1.0, 2.0, 4.0], vec![0.0_f32, 10.0, 0.0]).unwrap();
+        assert_eq!(c.sample(0.0), 0.0);
+        assert_eq!(c.sample(1.5), 5.0);
+        assert_eq!(c.sample(3.0), 5.0);
+        assert_eq!(c.sample(9.0), 0.0);
+    }
+
+    #[test]
+    fn cursor_sampling_matches_search_forwards_and_backwards() {
+        let times: Vec<f32> = (0..50).map(|i| i as f32 * 0.1).collect();
+        let values: Vec<f32> = (0..50).map(|i| ((i * 7) % 11) as f32).collect();
+        let c = Curve::new(times, values).unwrap();
+        let mut cursor = 0;
+        for i in 0..200 {
+            let t = i as f32 * 0.027;
+            assert_eq!(c.sample_from(t, &mut cursor), c.sample(t), "t={t}");
+        }
+        assert_eq!(c.sample_from(0.05, &mut cursor), c.sample(0.05));
+    }
+
+    #[test]
+    fn rejects_unordered_and_mismatched_keys() {
+        assert!(matches!(
+            Curve::new(vec![0.0, 0.0], vec![1.0_f32, 2.0]),
+            Err(ClipError::KeyOrder { index: 1 })
+        ));
+        assert!(matches!(
+            Curve::new(vec![0.0, f32::NAN], vec![1.0_f32, 2.0]),
+            Err(ClipError::KeyOrder { .. })
+        ));
+        assert!(Curve::<f32>::new(vec![], vec![]).is_err());
+        assert!(Curve::new(vec![0.0], vec![1.0_f32, 2.0]).is_err());
+    }
+
+    #[test]
+    fn quaternions_take_the_short_arc_and_stay_unit() {
+        let a = Quat::from_rotation_z(0.1);
+        let b = -Quat::from_rotation_z(0.3); // same rotation, other hemisphere
+        let c = Curve::new(vec![0.0, 1.0], vec![a, b]).unwrap();
+        let mid = c.sample(0.5);
+        assert!((mid.length() - 1.0).abs() < 1e-5);
+        assert!(mid.angle_between(Quat::from_rotation_z(0.2)) < 1e-3);
+    }
+}

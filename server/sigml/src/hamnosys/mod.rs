@@ -1,0 +1,1 @@
+//! HamNoSys (being built).

@@ -1,0 +1,45 @@
+//! `signcast`: SiGML in, signing animation out — on the command line and as a service.
+//!
+//! ```text
+//! signcast avatar inspect ../shared/reference/avatars/anna --json
+//! ```
+
+use clap::{Parser, Subcommand};
+
+mod avatar_cmd;
+
+/// SiGML to signing-avatar animation: inspect avatars, convert SiGML, animate, render, serve.
+#[derive(Debug, Parser)]
+#[command(name = "signcast", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Read, validate, write back and export signing avatars.
+    #[command(subcommand)]
+    Avatar(avatar_cmd::AvatarCommand),
+}
+
+fn main() -> std::process::ExitCode {
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| "warn".into()),
+        )
+        .with_writer(std::io::stderr)
+        .init();
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Avatar(cmd) => avatar_cmd::run(cmd),
+    };
+    match result {
+        Ok(code) => code,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            std::process::ExitCode::from(2)
+        }
+    }
+}
