@@ -1,0 +1,1 @@
+//! Synthesis (being built).
