@@ -7,6 +7,7 @@
 
 use glam::{Quat, Vec3};
 
+use crate::skinning::{self, Rigid};
 use crate::xml::{self, Element, Position, XmlError};
 
 /// The contents of an `asd.xml` file.
@@ -76,7 +77,10 @@ impl Asd {
             message,
         };
         if root.name != "avatarStaticData" {
-            return Err(invalid(&root, "expected <avatarStaticData> as the root".into()));
+            return Err(invalid(
+                &root,
+                "expected <avatarStaticData> as the root".into(),
+            ));
         }
         let avatar = root
             .child("avatar")
@@ -160,6 +164,44 @@ impl Asd {
         self.sites.iter().find(|s| s.name == name)
     }
 
+    /// Parent index of every joint, in [`Asd::joints`] order.
+    pub fn parents(&self) -> Vec<Option<usize>> {
+        self.joints.iter().map(|j| j.parent).collect()
+    }
+
+    /// Local transforms of the reference pose, in metres (positions × scale).
+    pub fn rest_locals(&self) -> Vec<Rigid> {
+        self.joints
+            .iter()
+            .map(|j| Rigid {
+                rotation: j.rotation,
+                translation: j.position * self.scale,
+            })
+            .collect()
+    }
+
+    /// World transforms in metres for local rotations given per joint (e.g. a CAS frame's
+    /// `rot` values in asd joint order); joints beyond `rotations` keep their reference
+    /// rotation. Translations are the constant reference offsets.
+    pub fn world_transforms(&self, rotations: &[Quat]) -> Vec<Rigid> {
+        let mut locals = self.rest_locals();
+        for (local, r) in locals.iter_mut().zip(rotations) {
+            local.rotation = *r;
+        }
+        skinning::world_transforms(&locals, &self.parents())
+    }
+
+    /// World transforms of the reference pose, in metres.
+    pub fn rest_world(&self) -> Vec<Rigid> {
+        skinning::world_transforms(&self.rest_locals(), &self.parents())
+    }
+
+    /// World position in metres of a site, given world transforms from
+    /// [`Asd::world_transforms`] or [`Asd::rest_world`].
+    pub fn site_world_position(&self, world: &[Rigid], site: &Site) -> Option<Vec3> {
+        skinning::site_world_position(world, site.joint, site.position * self.scale)
+    }
+
     /// The joint's reference-pose offset from its parent in metres (the constant CAS `trans`).
     pub fn scaled_position(&self, joint: usize) -> Option<Vec3> {
         self.joints.get(joint).map(|j| j.position * self.scale)
@@ -192,7 +234,9 @@ fn numbers<const N: usize>(el: &Element, attr: &str) -> Result<[f32; N], String>
         count += 1;
     }
     if count != N {
-        return Err(format!("{attr} needs {N} numbers, found {count} in {text:?}"));
+        return Err(format!(
+            "{attr} needs {N} numbers, found {count} in {text:?}"
+        ));
     }
     Ok(out)
 }
@@ -214,7 +258,7 @@ mod tests {
 <avatarStaticData version="1.0">
   <avatar name="arp-test" version="1.0">
     <skeleton scale="0.5">
-      <joint name="ROOT" position="0 0 0" rotation="0 0 0.7071 0.7071">
+      <joint name="ROOT" position="0 0 0" rotation="0 0 0.6 0.8">
         <feature name="T-CC" position="7 0 3" />
         <joint name="SPI1" position="1 0 0" rotation="0 0 0 1">
           <feature name="S-nose-C" position="1 2 3" />
@@ -235,12 +279,30 @@ mod tests {
         assert_eq!(asd.joints[1].parent, Some(0));
         assert_eq!(asd.joints[2].parent, Some(0));
         assert_eq!(asd.joints[0].parent, None);
-        assert_eq!(asd.joints[0].rotation.z, 0.7071);
+        assert_eq!(asd.joints[0].rotation, Quat::from_xyzw(0.0, 0.0, 0.6, 0.8));
         let nose = asd.site("S-nose-C").unwrap();
         assert_eq!(nose.joint, 1);
         assert_eq!(nose.position, Vec3::new(1.0, 2.0, 3.0));
         assert_eq!(asd.site("T-CC").unwrap().joint, 0);
         assert_eq!(asd.scaled_position(1), Some(Vec3::new(0.5, 0.0, 0.0)));
+        // ROOT turns +X into +Y here (0.6, 0.8 is a 73.7° turn about Z): SPI1 at scale 0.5 sits
+        // 0.5 m along ROOT's x axis.
+        let world = asd.rest_world();
+        let root_x = Quat::from_xyzw(0.0, 0.0, 0.6, 0.8) * Vec3::X;
+        assert!((world[1].translation - root_x * 0.5).length() < 1e-6);
+        let nose = asd
+            .site_world_position(&world, asd.site("S-nose-C").unwrap())
+            .unwrap();
+        let expect = world[1].rotation * Vec3::new(0.5, 1.0, 1.5) + world[1].translation;
+        assert!((nose - expect).length() < 1e-6, "{nose} {expect}");
+        // A posed frame: SPI1 turned a quarter about X moves the site but not the joint.
+        let turn = Quat::from_rotation_x(std::f32::consts::FRAC_PI_2);
+        let posed = asd.world_transforms(&[asd.joints[0].rotation, turn]);
+        assert!((posed[1].translation - world[1].translation).length() < 1e-6);
+        let moved = asd
+            .site_world_position(&posed, asd.site("S-nose-C").unwrap())
+            .unwrap();
+        assert!((moved - nose).length() > 0.1);
     }
 
     #[test]
@@ -257,7 +319,10 @@ mod tests {
             } => {
                 assert_eq!(position, Position { line: 7, column: 9 });
                 assert_eq!(element, "joint name=\"SPI1\"");
-                assert!(message.contains("rotation needs 4 numbers, found 3"), "{message}");
+                assert!(
+                    message.contains("rotation needs 4 numbers, found 3"),
+                    "{message}"
+                );
             }
             other => panic!("unexpected {other:?}"),
         }
@@ -267,17 +332,33 @@ mod tests {
     fn bad_number_duplicate_and_missing_parts_are_errors() {
         let bad = GOOD.replace(r#"position="1 2 3""#, r#"position="1 x 3""#);
         let err = Asd::parse(&bad).unwrap_err().to_string();
-        assert!(err.contains("line 8") && err.contains("S-nose-C") && err.contains("\"x\""), "{err}");
+        assert!(
+            err.contains("line 8") && err.contains("S-nose-C") && err.contains("\"x\""),
+            "{err}"
+        );
 
         let dup = GOOD.replace(r#"name="LTHG""#, r#"name="SPI1""#);
         let err = Asd::parse(&dup).unwrap_err().to_string();
-        assert!(err.contains("duplicate joint name \"SPI1\"") && err.contains("line 10"), "{err}");
+        assert!(
+            err.contains("duplicate joint name \"SPI1\"") && err.contains("line 10"),
+            "{err}"
+        );
 
         let no_root = GOOD.replace(r#"name="ROOT""#, r#"name="HIPS""#);
-        assert!(Asd::parse(&no_root).unwrap_err().to_string().contains("no ROOT joint"));
+        assert!(
+            Asd::parse(&no_root)
+                .unwrap_err()
+                .to_string()
+                .contains("no ROOT joint")
+        );
 
         let no_scale = GOOD.replace(r#"scale="0.5""#, r#"scale="-1""#);
-        assert!(Asd::parse(&no_scale).unwrap_err().to_string().contains("positive"));
+        assert!(
+            Asd::parse(&no_scale)
+                .unwrap_err()
+                .to_string()
+                .contains("positive")
+        );
     }
 
     #[test]

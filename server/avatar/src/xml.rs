@@ -72,7 +72,10 @@ impl Element {
     }
 
     /// All children with this tag name, in order.
-    pub fn children_named<'a>(&'a self, name: &'a str) -> impl Iterator<Item = &'a Element> + 'a {
+    pub fn children_named<'a>(
+        &'a self,
+        name: &'a str,
+    ) -> impl DoubleEndedIterator<Item = &'a Element> + 'a {
         self.children.iter().filter(move |c| c.name == name)
     }
 
@@ -130,7 +133,10 @@ pub struct Position {
 impl Position {
     /// Line and column of a byte offset in `source` (offsets past the end give the end).
     pub fn of_offset(source: &str, offset: usize) -> Self {
-        let offset = offset.min(source.len());
+        let mut offset = offset.min(source.len());
+        while !source.is_char_boundary(offset) {
+            offset -= 1;
+        }
         let before = source.get(..offset).unwrap_or(source);
         let line = before.matches('\n').count() + 1;
         let line_start = before.rfind('\n').map_or(0, |i| i + 1);
@@ -243,7 +249,10 @@ pub fn parse(source: &str) -> Result<Element, XmlError> {
         return Err(XmlError::at(
             source,
             open.offset,
-            format!("element <{}> is not closed before the end of the file", open.name),
+            format!(
+                "element <{}> is not closed before the end of the file",
+                open.name
+            ),
         ));
     }
     root.ok_or_else(|| XmlError::at(source, source.len(), "no root element"))
@@ -306,7 +315,11 @@ fn push_text(
             Ok(())
         }
         None if text.trim().is_empty() => Ok(()),
-        None => Err(XmlError::at(source, offset, "text outside the root element")),
+        None => Err(XmlError::at(
+            source,
+            offset,
+            "text outside the root element",
+        )),
     }
 }
 
@@ -316,10 +329,14 @@ mod tests {
 
     #[test]
     fn parses_attributes_children_and_offsets() {
-        let src = "<?xml version=\"1.0\"?>\n<a x=\"1\" y='2'>\n  <b/>\n  <c z=\"&lt;\">t&amp;u</c>\n</a>";
+        let src =
+            "<?xml version=\"1.0\"?>\n<a x=\"1\" y='2'>\n  <b/>\n  <c z=\"&lt;\">t&amp;u</c>\n</a>";
         let root = parse(src).unwrap();
         assert_eq!(root.name, "a");
-        assert_eq!(root.attributes, vec![("x".into(), "1".into()), ("y".into(), "2".into())]);
+        assert_eq!(
+            root.attributes,
+            vec![("x".into(), "1".into()), ("y".into(), "2".into())]
+        );
         assert_eq!(root.children.len(), 2);
         let c = &root.children[1];
         assert_eq!(c.attr("z"), Some("<"));
@@ -337,6 +354,57 @@ mod tests {
         let err = parse("<a>\n  <b>").unwrap_err();
         assert!(err.message.contains("not closed"), "{err}");
         assert_eq!(err.position, Position { line: 2, column: 3 });
+    }
+
+    /// Mutated inputs (bytes replaced, inserted, removed, cut) must give a value or an error,
+    /// never a panic, in every parser built on this module.
+    #[test]
+    fn mutated_documents_never_panic() {
+        let seeds = [
+            concat!(
+                "<avatarStaticData><avatar name=\"arp-x\"><skeleton scale=\"0.5\">",
+                "<joint name=\"ROOT\" position=\"0 0 0\" rotation=\"0 0 0 1\">",
+                "<feature name=\"T-CC\" position=\"1 2 3\"/>",
+                "<joint name=\"HEAD\" position=\"1 0 0\" rotation=\"0 0 0 1\"/></joint>",
+                "</skeleton></avatar></avatarStaticData>"
+            ),
+            concat!(
+                "<nonmanuals><sampa phonemes=\"a_I:\"><morph name=\"aaa\" timing=\"m t - m t\"/>",
+                "</sampa><mouth_gesture sigmlName=\"D06\"><par_morph><morph name=\"jawd\" ",
+                "amount=\"0.5\" timing=\"x 0.2 t - m l e\"/></par_morph></mouth_gesture></nonmanuals>"
+            ),
+            "<config><a x=\"1 &amp; 2\"><b/>t&#233;xt</a><![CDATA[c]]><!-- c --></config>",
+        ];
+        let alphabet = b"<>/=\"' &;#x0123456789.-abcdefmstlxe\n\xc3\xa9";
+        let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for seed in seeds {
+            for _ in 0..1500 {
+                let mut bytes = seed.as_bytes().to_vec();
+                for _ in 0..(1 + next() % 4) {
+                    let at = (next() as usize) % (bytes.len() + 1);
+                    let b = alphabet[(next() as usize) % alphabet.len()];
+                    match next() % 4 {
+                        0 if at < bytes.len() => bytes[at] = b,
+                        1 => bytes.insert(at, b),
+                        2 if at < bytes.len() => {
+                            bytes.remove(at);
+                        }
+                        _ => bytes.truncate(at),
+                    }
+                }
+                let text = String::from_utf8_lossy(&bytes);
+                let _ = parse(&text);
+                let _ = crate::asd::Asd::parse(&text);
+                let _ = crate::nonmanuals::Nonmanuals::parse(&text);
+                let _ = crate::config::Config::parse(&text, &text);
+            }
+        }
     }
 
     #[test]

@@ -1,1 +1,141 @@
-fn main() {}
+//! Frames per second of whole renders (skinning, morphs, draw, readback, H.264 encoding and
+//! MP4 muxing into memory) at three sizes and both MSAA settings, and the real-time factor
+//! at 25 fps.
+//!
+//! ```sh
+//! cargo bench -p signcast-render --bench render            # default avatar from shared/
+//! SIGNCAST_DEFAULT_AVATAR=path/to/avatar.glb cargo bench -p signcast-render --bench render
+//! ```
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use glam::{Quat, Vec3};
+use signcast_clip::{BoneTrack, Clip, Curve, MorphTrack};
+use signcast_render::{MemorySink, Mp4Sink, RenderModel, RenderOptions, RenderSettings, Renderer};
+
+fn avatar() -> Option<PathBuf> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    [
+        std::env::var_os("SIGNCAST_DEFAULT_AVATAR").map(PathBuf::from),
+        Some(root.join("avatars/default/avatar.glb")),
+        Some(root.join("../shared/assets/default-avatar/avatar.glb")),
+    ]
+    .into_iter()
+    .flatten()
+    .find(|p| p.is_file())
+}
+
+/// Both arms moving through the signing space with the mouth opening and closing: every
+/// frame has new bone matrices and two active morphs.
+fn signing_like(model: &RenderModel, seconds: f32) -> Clip {
+    let n = 16;
+    let times: Vec<f32> = (0..=n).map(|i| i as f32 * seconds / n as f32).collect();
+    let track = |bone: &str, f: &dyn Fn(f32) -> Quat| BoneTrack {
+        bone: bone.into(),
+        rest_translation: Vec3::ZERO,
+        rotation: Curve::new(
+            times.clone(),
+            times
+                .iter()
+                .map(|t| model.local_rotation_turned(bone, f(*t)).unwrap())
+                .collect(),
+        )
+        .unwrap(),
+    };
+    let wave = |t: f32| (t * 3.0).sin() * 0.5 + 0.5;
+    Clip {
+        bones: vec![
+            track("RUPA", &|t| {
+                Quat::from_rotation_z(-0.4 * wave(t)) * Quat::from_rotation_x(-0.8 * wave(t))
+            }),
+            track("RLRA", &|t| Quat::from_rotation_x(-2.0 * wave(t))),
+            track("LUPA", &|t| Quat::from_rotation_x(-0.6 * wave(t + 1.0))),
+            track("LLRA", &|t| Quat::from_rotation_x(-1.6 * wave(t + 1.0))),
+        ],
+        morphs: ["jawOpen", "aaa"]
+            .iter()
+            .map(|m| MorphTrack {
+                morph: (*m).into(),
+                weight: Curve::new(times.clone(), times.iter().map(|t| wave(t * 2.0)).collect())
+                    .unwrap(),
+            })
+            .collect(),
+        signs: vec![],
+        duration: seconds,
+    }
+}
+
+fn main() {
+    let Some(path) = avatar() else {
+        println!("default avatar glb not found (set SIGNCAST_DEFAULT_AVATAR): no benchmark");
+        return;
+    };
+    let model = RenderModel::from_glb(&std::fs::read(&path).unwrap()).unwrap();
+    let mut renderer = match Renderer::new(&RenderOptions::default()) {
+        Ok(r) => r,
+        Err(e) => {
+            println!("{e}: no benchmark");
+            return;
+        }
+    };
+    let seconds: f32 = std::env::var("BENCH_SECONDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(4.0);
+    let clip = signing_like(&model, seconds);
+    let (v, t) = model.counts();
+    println!(
+        "adapter: {}; model: {v} vertices, {t} triangles, {} morphs; clip {seconds} s at 25 fps",
+        renderer.adapter_name(),
+        model.morph_names().len()
+    );
+    println!(
+        "{:>10} {:>5} {:>7} {:>12} {:>12} {:>10} {:>9}",
+        "size", "msaa", "frames", "render fps", "+mp4 fps", "RT factor", "Mbit/s"
+    );
+    for (w, h) in [(640u32, 360u32), (1280, 720), (1920, 1080)] {
+        for msaa in [1u32, 4] {
+            let settings = RenderSettings {
+                msaa,
+                ..RenderSettings::new(w, h, 25.0)
+            };
+            // Warm-up: targets, pipelines and the model upload happen once per setting.
+            let warm = Clip {
+                duration: 0.2,
+                ..clip.clone()
+            };
+            renderer
+                .render_clip(&model, &warm, &settings, &mut MemorySink::default())
+                .unwrap();
+
+            let start = Instant::now();
+            let mut mem = MemorySink::default();
+            let frames = renderer
+                .render_clip(&model, &clip, &settings, &mut mem)
+                .unwrap()
+                .frames;
+            let render_fps = frames as f64 / start.elapsed().as_secs_f64();
+            drop(mem);
+
+            let start = Instant::now();
+            let mut mp4 = Vec::new();
+            renderer
+                .render_clip(&model, &clip, &settings, &mut Mp4Sink::new(&mut mp4))
+                .unwrap();
+            let fps = frames as f64 / start.elapsed().as_secs_f64();
+            println!(
+                "{:>10} {:>5} {:>7} {:>12.1} {:>12.1} {:>9.2}× {:>9.2}",
+                format!("{w}x{h}"),
+                msaa,
+                frames,
+                render_fps,
+                fps,
+                fps / 25.0,
+                mp4.len() as f64 * 8.0 / 1e6 / f64::from(seconds)
+            );
+        }
+    }
+    println!("render fps: into memory (draw + readback); +mp4 fps: with H.264 encoding and muxing");
+}

@@ -193,15 +193,19 @@ pub fn parse_str(text: &str, limits: Limits) -> Result<Element, XmlError> {
     let mut stack: Vec<Element> = Vec::new();
     let mut root: Option<Element> = None;
     let mut elements = 0usize;
+    let mut locator = Locator::new(bytes);
     let err = |offset: usize, message: String| XmlError {
         pos: position(bytes, offset),
         message,
     };
     loop {
         let start = reader.buffer_position() as usize;
-        let event = reader
-            .read_event()
-            .map_err(|e| err(reader.error_position() as usize, format!("malformed XML: {e}")))?;
+        let event = reader.read_event().map_err(|e| {
+            err(
+                reader.error_position() as usize,
+                format!("malformed XML: {e}"),
+            )
+        })?;
         match event {
             Event::Start(e) | Event::Empty(e) if root.is_some() && stack.is_empty() => {
                 let _ = e;
@@ -216,12 +220,12 @@ pub fn parse_str(text: &str, limits: Limits) -> Result<Element, XmlError> {
                     ));
                 }
                 check_count(elements, limits, || err(start, String::new()))?;
-                stack.push(element(&e, position(bytes, start), bytes, start)?);
+                stack.push(element(&e, locator.at(start), bytes, start)?);
             }
             Event::Empty(e) => {
                 elements += 1;
                 check_count(elements, limits, || err(start, String::new()))?;
-                let el = element(&e, position(bytes, start), bytes, start)?;
+                let el = element(&e, locator.at(start), bytes, start)?;
                 match stack.last_mut() {
                     Some(parent) => parent.children.push(el),
                     None => root = Some(el),
@@ -278,17 +282,16 @@ pub fn parse_str(text: &str, limits: Limits) -> Result<Element, XmlError> {
     if let Some(open) = stack.last() {
         return Err(err(
             bytes.len(),
-            format!("document ends inside <{}> opened at {}", open.name, open.pos),
+            format!(
+                "document ends inside <{}> opened at {}",
+                open.name, open.pos
+            ),
         ));
     }
     root.ok_or_else(|| err(bytes.len(), "empty document: no root element".into()))
 }
 
-fn check_count(
-    elements: usize,
-    limits: Limits,
-    at: impl Fn() -> XmlError,
-) -> Result<(), XmlError> {
+fn check_count(elements: usize, limits: Limits, at: impl Fn() -> XmlError) -> Result<(), XmlError> {
     if elements > limits.max_elements {
         let mut e = at();
         e.message = format!("more than {} elements", limits.max_elements);
@@ -342,6 +345,49 @@ fn resolve_entity(name: &str) -> Option<char> {
     }
 }
 
+/// Positions of increasing offsets in one pass: the parser asks for every element's
+/// position, and recounting from the start each time would be quadratic in document size.
+struct Locator<'a> {
+    bytes: &'a [u8],
+    offset: usize,
+    line: u32,
+    /// Characters since the start of the line, up to `offset`.
+    column: u32,
+}
+
+impl<'a> Locator<'a> {
+    fn new(bytes: &'a [u8]) -> Self {
+        Self {
+            bytes,
+            offset: 0,
+            line: 1,
+            column: 0,
+        }
+    }
+
+    fn at(&mut self, offset: usize) -> Pos {
+        let offset = offset.min(self.bytes.len());
+        if offset < self.offset {
+            return position(self.bytes, offset);
+        }
+        for &b in self.bytes.get(self.offset..offset).unwrap_or_default() {
+            if b == b'\n' {
+                self.line += 1;
+                self.column = 0;
+            } else if b & 0xc0 != 0x80 {
+                // Count characters, not UTF-8 continuation bytes.
+                self.column += 1;
+            }
+        }
+        self.offset = offset;
+        Pos {
+            line: self.line,
+            column: self.column + 1,
+            offset,
+        }
+    }
+}
+
 /// Line and column (1-based, columns in characters) of byte `offset` in `bytes`.
 pub fn position(bytes: &[u8], offset: usize) -> Pos {
     let offset = offset.min(bytes.len());
@@ -351,7 +397,10 @@ pub fn position(bytes: &[u8], offset: usize) -> Pos {
         .iter()
         .rposition(|&b| b == b'\n')
         .map_or(0, |i| i + 1);
-    let column = String::from_utf8_lossy(&before[line_start..]).chars().count() as u32 + 1;
+    let column = String::from_utf8_lossy(&before[line_start..])
+        .chars()
+        .count() as u32
+        + 1;
     Pos {
         line,
         column,
@@ -390,7 +439,11 @@ mod tests {
         ];
         for (src, want, line) in cases {
             let e = parse(src, Limits::default()).unwrap_err();
-            assert!(e.message.contains(want), "{:?}: {e}", String::from_utf8_lossy(src));
+            assert!(
+                e.message.contains(want),
+                "{:?}: {e}",
+                String::from_utf8_lossy(src)
+            );
             assert_eq!(e.pos.line, *line, "{e}");
         }
     }
@@ -400,6 +453,17 @@ mod tests {
         let src = "<a>".repeat(10_000) + &"</a>".repeat(10_000);
         let e = parse_str(&src, Limits::default()).unwrap_err();
         assert!(e.message.contains("nested deeper"), "{e}");
+    }
+
+    #[test]
+    fn incremental_positions_agree_with_counting_from_the_start() {
+        let text = "ab\n\u{e9}t\u{e000}\n\nxyz <a>\n  <b/>";
+        let bytes = text.as_bytes();
+        let mut loc = Locator::new(bytes);
+        for offset in (0..=bytes.len()).filter(|&o| text.is_char_boundary(o)) {
+            assert_eq!(loc.at(offset), position(bytes, offset), "offset {offset}");
+        }
+        assert_eq!(loc.at(1), position(bytes, 1), "going back");
     }
 
     #[test]

@@ -6,7 +6,11 @@
 
 use clap::{Parser, Subcommand};
 
+mod animate_cmd;
 mod avatar_cmd;
+mod bench_cmd;
+mod serve;
+mod sigml_cmd;
 
 /// SiGML to signing-avatar animation: inspect avatars, convert SiGML, animate, render, serve.
 #[derive(Debug, Parser)]
@@ -21,6 +25,16 @@ enum Command {
     /// Read, validate, write back and export signing avatars.
     #[command(subcommand)]
     Avatar(avatar_cmd::AvatarCommand),
+    /// Convert or check SiGML: HNS-SiGML, HamNoSys strings and Gestural SiGML.
+    #[command(subcommand)]
+    Sigml(sigml_cmd::SigmlCommand),
+    /// Synthesize SiGML on an avatar and write Animgen-style CAS JSON.
+    Animate(animate_cmd::AnimateArgs),
+    /// Run the animation service: HTTP/JSON, WebSocket and gRPC.
+    Serve(serve::ServeArgs),
+    /// Benchmarks that drive a real server on loopback.
+    #[command(subcommand)]
+    Bench(bench_cmd::BenchCommand),
 }
 
 fn main() -> std::process::ExitCode {
@@ -34,6 +48,10 @@ fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Avatar(cmd) => avatar_cmd::run(cmd),
+        Command::Sigml(cmd) => sigml_cmd::run(cmd),
+        Command::Animate(args) => animate_cmd::run(args),
+        Command::Serve(args) => serve::run(args),
+        Command::Bench(cmd) => bench_cmd::run(cmd),
     };
     match result {
         Ok(code) => code,

@@ -42,3 +42,6 @@ impl Default for AvatarDef {
         }
     }
 }
+
+#[cfg(test)]
+mod tests;

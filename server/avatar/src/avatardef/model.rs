@@ -100,7 +100,10 @@ impl AvatarDef {
             let p = if b.parent.is_none() {
                 None
             } else {
-                self.skeleton.iter().take(i).position(|q| q.name == b.parent)
+                self.skeleton
+                    .iter()
+                    .take(i)
+                    .position(|q| q.name == b.parent)
             };
             out.push(p);
         }

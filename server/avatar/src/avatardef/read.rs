@@ -81,7 +81,11 @@ trait Context<T> {
 
 impl<T> Context<T> for Result<T, Fault> {
     fn ctx<S: Into<String>>(self, section: impl FnOnce() -> S) -> Result<T, ReadError> {
-        self.map_err(|f| ReadError { section: section().into(), offset: f.offset, kind: f.kind })
+        self.map_err(|f| ReadError {
+            section: section().into(),
+            offset: f.offset,
+            kind: f.kind,
+        })
     }
 }
 
@@ -161,7 +165,9 @@ pub fn read(bytes: &[u8]) -> Result<AvatarDef, ReadError> {
 
 fn read_mesh(r: &mut Cursor<'_>, m: usize) -> Result<Mesh, ReadError> {
     let lod_range = r.f32().ctx(|| format!("mesh {m}, lodRange"))?;
-    let p = r.count(MIN_VERTEX).ctx(|| format!("mesh {m}, point count"))?;
+    let p = r
+        .count(MIN_VERTEX)
+        .ctx(|| format!("mesh {m}, point count"))?;
     let mut vertices = Vec::with_capacity(p);
     for v in 0..p {
         vertices.push(read_vertex(r).ctx(|| format!("mesh {m}, vertex {v}, links"))?);
@@ -185,7 +191,10 @@ fn read_mesh(r: &mut Cursor<'_>, m: usize) -> Result<Mesh, ReadError> {
         return Err(ReadError {
             section: format!("mesh {m}, strip index {k}"),
             offset: strip_at + 2 * k,
-            kind: ReadErrorKind::IndexOutOfRange { index: i64::from(index), limit: gl_vertices },
+            kind: ReadErrorKind::IndexOutOfRange {
+                index: i64::from(index),
+                limit: gl_vertices,
+            },
         });
     }
 
@@ -195,7 +204,10 @@ fn read_mesh(r: &mut Cursor<'_>, m: usize) -> Result<Mesh, ReadError> {
         return Err(ReadError {
             section: format!("mesh {m}, uv count"),
             offset: uv_at,
-            kind: ReadErrorKind::UvCountMismatch { found: t, expected: gl_vertices },
+            kind: ReadErrorKind::UvCountMismatch {
+                found: t,
+                expected: gl_vertices,
+            },
         });
     }
     let mut uvs = Vec::with_capacity(t);
@@ -203,11 +215,15 @@ fn read_mesh(r: &mut Cursor<'_>, m: usize) -> Result<Mesh, ReadError> {
         uvs.push(r.vec2().ctx(|| format!("mesh {m}, uvs"))?);
     }
 
-    let n = r.count(MIN_MORPH).ctx(|| format!("mesh {m}, morph count"))?;
+    let n = r
+        .count(MIN_MORPH)
+        .ctx(|| format!("mesh {m}, morph count"))?;
     let mut morphs = Vec::with_capacity(n);
     for k in 0..n {
         let name = r.str().ctx(|| format!("mesh {m}, morph {k}, name"))?;
-        let e = r.count(MORPH_ENTRY).ctx(|| format!("mesh {m}, morph {k} ({name:?}), entry count"))?;
+        let e = r
+            .count(MORPH_ENTRY)
+            .ctx(|| format!("mesh {m}, morph {k} ({name:?}), entry count"))?;
         let mut entries = Vec::with_capacity(e);
         for i in 0..e {
             let entry = (|| {
@@ -223,7 +239,14 @@ fn read_mesh(r: &mut Cursor<'_>, m: usize) -> Result<Mesh, ReadError> {
         }
         morphs.push(Morph { name, entries });
     }
-    Ok(Mesh { lod_range, vertices, strip, dup_source, uvs, morphs })
+    Ok(Mesh {
+        lod_range,
+        vertices,
+        strip,
+        dup_source,
+        uvs,
+        morphs,
+    })
 }
 
 fn read_vertex(r: &mut Cursor<'_>) -> Result<Vertex, Fault> {
@@ -231,7 +254,13 @@ fn read_vertex(r: &mut Cursor<'_>) -> Result<Vertex, Fault> {
     let mut links = Vec::with_capacity(l);
     for _ in 0..l {
         let offset = r.vec3()?;
-        links.push(Link { bone: String::new(), offset, normal: Vec3::ZERO, weight: 0.0, dist: 0.0 });
+        links.push(Link {
+            bone: String::new(),
+            offset,
+            normal: Vec3::ZERO,
+            weight: 0.0,
+            dist: 0.0,
+        });
     }
     for link in links.iter_mut() {
         link.normal = r.vec3()?;
@@ -267,14 +296,23 @@ fn read_ambient(r: &mut Cursor<'_>) -> Result<Ambient, ReadError> {
     let fps = r.f32().ctx(|| "ambient, fps")?;
     let mut frames = Vec::with_capacity(f);
     for k in 0..f {
-        let m = r.count(MORPH_AMOUNT).ctx(|| format!("ambient, frame {k}, morph count"))?;
+        let m = r
+            .count(MORPH_AMOUNT)
+            .ctx(|| format!("ambient, frame {k}, morph count"))?;
         let mut morphs = Vec::with_capacity(m);
         for i in 0..m {
-            let entry = (|| Ok(MorphAmount { morph: r.cc4()?, amount: r.f32()? }))()
-                .ctx(|| format!("ambient, frame {k}, morph {i}"))?;
+            let entry = (|| {
+                Ok(MorphAmount {
+                    morph: r.cc4()?,
+                    amount: r.f32()?,
+                })
+            })()
+            .ctx(|| format!("ambient, frame {k}, morph {i}"))?;
             morphs.push(entry);
         }
-        let t = r.count(TRSET).ctx(|| format!("ambient, frame {k}, bone count"))?;
+        let t = r
+            .count(TRSET)
+            .ctx(|| format!("ambient, frame {k}, bone count"))?;
         let mut bones = Vec::with_capacity(t);
         for i in 0..t {
             bones.push(r.trset().ctx(|| format!("ambient, frame {k}, bone {i}"))?);
@@ -290,13 +328,21 @@ fn read_texture(r: &mut Cursor<'_>) -> Result<TextureRef, ReadError> {
     for (i, flag) in flags.iter_mut().enumerate() {
         *flag = r.bool().ctx(|| format!("texture, flag {i}"))?;
     }
-    let mut texture = TextureRef { file_name, flags, embedded: None };
+    let mut texture = TextureRef {
+        file_name,
+        flags,
+        embedded: None,
+    };
     if texture.is_embedded() {
         texture.embedded = Some(if texture.is_png() {
             let n = r.count(1).ctx(|| "texture, embedded PNG size")?;
             EmbeddedImage::Png(r.take(n).ctx(|| "texture, embedded PNG")?.to_vec())
         } else {
-            EmbeddedImage::JibRaw(r.take(r.remaining()).ctx(|| "texture, embedded JIB")?.to_vec())
+            EmbeddedImage::JibRaw(
+                r.take(r.remaining())
+                    .ctx(|| "texture, embedded JIB")?
+                    .to_vec(),
+            )
         });
     }
     Ok(texture)
@@ -314,14 +360,21 @@ impl<'a> Cursor<'a> {
 
     fn take(&mut self, n: usize) -> Result<&'a [u8], Fault> {
         let available = self.remaining();
-        match self.pos.checked_add(n).and_then(|end| self.buf.get(self.pos..end)) {
+        match self
+            .pos
+            .checked_add(n)
+            .and_then(|end| self.buf.get(self.pos..end))
+        {
             Some(s) => {
                 self.pos += n;
                 Ok(s)
             }
             None => Err(Fault {
                 offset: self.pos,
-                kind: ReadErrorKind::Truncated { needed: n, available },
+                kind: ReadErrorKind::Truncated {
+                    needed: n,
+                    available,
+                },
             }),
         }
     }
@@ -350,7 +403,10 @@ impl<'a> Cursor<'a> {
         match self.array::<1>()? {
             [0] => Ok(false),
             [1] => Ok(true),
-            [b] => Err(Fault { offset: at, kind: ReadErrorKind::BadBool(b) }),
+            [b] => Err(Fault {
+                offset: at,
+                kind: ReadErrorKind::BadBool(b),
+            }),
         }
     }
 
@@ -358,14 +414,20 @@ impl<'a> Cursor<'a> {
     fn count(&mut self, min_record: usize) -> Result<usize, Fault> {
         let at = self.pos;
         let n = self.i32()?;
-        let count = usize::try_from(n)
-            .map_err(|_| Fault { offset: at, kind: ReadErrorKind::NegativeCount(n) })?;
+        let count = usize::try_from(n).map_err(|_| Fault {
+            offset: at,
+            kind: ReadErrorKind::NegativeCount(n),
+        })?;
         let min_bytes = count as u64 * min_record as u64;
         let remaining = self.remaining();
         if min_bytes > remaining as u64 {
             return Err(Fault {
                 offset: at,
-                kind: ReadErrorKind::CountTooLarge { count, min_bytes, remaining },
+                kind: ReadErrorKind::CountTooLarge {
+                    count,
+                    min_bytes,
+                    remaining,
+                },
             });
         }
         Ok(count)
@@ -379,7 +441,10 @@ impl<'a> Cursor<'a> {
             Ok(u) if (u as usize) < limit => Ok(u),
             _ => Err(Fault {
                 offset: at,
-                kind: ReadErrorKind::IndexOutOfRange { index: i64::from(v), limit },
+                kind: ReadErrorKind::IndexOutOfRange {
+                    index: i64::from(v),
+                    limit,
+                },
             }),
         }
     }
@@ -403,10 +468,19 @@ impl<'a> Cursor<'a> {
     }
 
     fn quat(&mut self) -> Result<Quat, Fault> {
-        Ok(Quat::from_xyzw(self.f32()?, self.f32()?, self.f32()?, self.f32()?))
+        Ok(Quat::from_xyzw(
+            self.f32()?,
+            self.f32()?,
+            self.f32()?,
+            self.f32()?,
+        ))
     }
 
     fn trset(&mut self) -> Result<TrSet, Fault> {
-        Ok(TrSet { bone: self.cc4()?, translation: self.vec3()?, rotation: self.quat()? })
+        Ok(TrSet {
+            bone: self.cc4()?,
+            translation: self.vec3()?,
+            rotation: self.quat()?,
+        })
     }
 }

@@ -84,7 +84,11 @@ impl Mesh {
         let tris = self.triangles();
         let mut used = vec![false; p];
         for t in &tris {
-            let pts: Vec<usize> = t.iter().filter_map(|&i| self.point_of(i)).map(|i| i as usize).collect();
+            let pts: Vec<usize> = t
+                .iter()
+                .filter_map(|&i| self.point_of(i))
+                .map(|i| i as usize)
+                .collect();
             for &q in &pts {
                 if let Some(u) = used.get_mut(q) {
                     *u = true;
@@ -104,7 +108,9 @@ impl Mesh {
                 continue;
             }
             let root = uf.find(v);
-            let Some(slot) = part_of_root.get_mut(root) else { continue };
+            let Some(slot) = part_of_root.get_mut(root) else {
+                continue;
+            };
             if *slot == usize::MAX {
                 *slot = parts.len();
                 parts.push(Part {
@@ -122,7 +128,13 @@ impl Mesh {
                 part.last_vertex = v as u32;
                 part.vertex_count += 1;
                 if let Some(vertex) = self.vertices.get(v) {
-                    names.extend(vertex.links.iter().filter(|l| l.weight != 0.0).map(|l| l.bone.as_str()));
+                    names.extend(
+                        vertex
+                            .links
+                            .iter()
+                            .filter(|l| l.weight != 0.0)
+                            .map(|l| l.bone.as_str()),
+                    );
                 }
             }
         }
@@ -136,7 +148,8 @@ impl Mesh {
             }
         }
         for (part, names) in parts.iter_mut().zip(bones) {
-            part.contiguous = (part.last_vertex - part.first_vertex) as usize + 1 == part.vertex_count;
+            part.contiguous =
+                (part.last_vertex - part.first_vertex) as usize + 1 == part.vertex_count;
             part.bones = names.into_iter().map(str::to_string).collect();
         }
         parts
@@ -155,7 +168,11 @@ impl Mesh {
 
     /// Most links on one vertex (0 for an empty mesh).
     pub fn max_links(&self) -> usize {
-        self.vertices.iter().map(|v| v.links.len()).max().unwrap_or(0)
+        self.vertices
+            .iter()
+            .map(|v| v.links.len())
+            .max()
+            .unwrap_or(0)
     }
 
     /// All counts at once.
@@ -191,7 +208,10 @@ struct UnionFind {
 
 impl UnionFind {
     fn new(n: usize) -> Self {
-        UnionFind { parent: (0..n).collect(), size: vec![1; n] }
+        UnionFind {
+            parent: (0..n).collect(),
+            size: vec![1; n],
+        }
     }
 
     fn find(&mut self, mut x: usize) -> usize {
@@ -213,7 +233,10 @@ impl UnionFind {
         if ra == rb {
             return;
         }
-        let (sa, sb) = (self.size.get(ra).copied().unwrap_or(1), self.size.get(rb).copied().unwrap_or(1));
+        let (sa, sb) = (
+            self.size.get(ra).copied().unwrap_or(1),
+            self.size.get(rb).copied().unwrap_or(1),
+        );
         let (big, small) = if sa >= sb { (ra, rb) } else { (rb, ra) };
         if let Some(slot) = self.parent.get_mut(small) {
             *slot = big;

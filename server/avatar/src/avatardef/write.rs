@@ -9,7 +9,9 @@ use glam::{Quat, Vec2, Vec3};
 /// (a list longer than `i32::MAX` cannot occur in a file and is clamped); characters above
 /// U+00FF in strings become `?` (the format is ISO-8859-1).
 pub fn write(def: &AvatarDef) -> Vec<u8> {
-    let mut w = Writer { out: Vec::with_capacity(estimate(def)) };
+    let mut w = Writer {
+        out: Vec::with_capacity(estimate(def)),
+    };
     w.str(&def.version);
     w.f32(def.scale);
     w.vec3(def.vol_min);
@@ -70,16 +72,26 @@ fn estimate(def: &AvatarDef) -> usize {
         .meshes
         .iter()
         .map(|m| {
-            m.vertices.iter().map(|v| 4 + 44 * v.links.len()).sum::<usize>()
+            m.vertices
+                .iter()
+                .map(|v| 4 + 44 * v.links.len())
+                .sum::<usize>()
                 + 2 * m.strip.len()
                 + 4 * m.dup_source.len()
                 + 8 * m.uvs.len()
-                + m.morphs.iter().map(|mo| 12 + 32 * mo.entries.len()).sum::<usize>()
+                + m.morphs
+                    .iter()
+                    .map(|mo| 12 + 32 * mo.entries.len())
+                    .sum::<usize>()
                 + 32
         })
         .sum();
-    let ambient: usize =
-        def.ambient.frames.iter().map(|f| 8 + 8 * f.morphs.len() + 32 * f.bones.len()).sum();
+    let ambient: usize = def
+        .ambient
+        .frames
+        .iter()
+        .map(|f| 8 + 8 * f.morphs.len() + 32 * f.bones.len())
+        .sum();
     256 + mesh + 32 * def.init_pose.len() + 56 * def.skeleton.len() + ambient
 }
 
@@ -121,7 +133,10 @@ impl Writer {
     fn str(&mut self, s: &str) {
         let n = s.chars().count();
         self.count(n);
-        self.out.extend(s.chars().map(|c| u8::try_from(u32::from(c)).unwrap_or(b'?')));
+        self.out.extend(
+            s.chars()
+                .map(|c| u8::try_from(u32::from(c)).unwrap_or(b'?')),
+        );
     }
     fn trset(&mut self, tr: &TrSet) {
         self.cc4(tr.bone);

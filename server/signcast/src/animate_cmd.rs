@@ -1,0 +1,148 @@
+//! `signcast animate`: SiGML (gestural or HNS) in, CAS JSON out, on one avatar.
+//!
+//! ```text
+//! signcast animate --avatar-dir ../shared/reference/avatars --avatar anna sign.sigml > sign.cas.json
+//! signcast animate --avatar-dir DIR --avatar anna --corpus-out /tmp/out corpus/gsigml/*.sigml
+//! ```
+
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::Context;
+use signcast_avatar::Avatar;
+use signcast_synth::{Options, Rig, Synthesis};
+
+/// Output format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// Animgen's CAS JSON.
+    Cas,
+    /// Synthesize and sample every frame, then discard it (for timing).
+    Null,
+}
+
+/// Arguments of `signcast animate`.
+#[derive(Debug, clap::Args)]
+pub struct AnimateArgs {
+    /// Folder holding COMMON/ and one folder per avatar.
+    #[arg(long)]
+    pub avatar_dir: PathBuf,
+    /// Avatar name (a folder of --avatar-dir).
+    #[arg(long)]
+    pub avatar: String,
+    /// Frames per second of the output.
+    #[arg(long, default_value_t = 25.0)]
+    pub fps: f32,
+    /// COMMON config.xml (default: DIR/COMMON/config.xml).
+    #[arg(long)]
+    pub common: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Cas)]
+    pub format: Format,
+    /// Corpus mode: write OUT/NAME.cas.json for every input file NAME.sigml.
+    #[arg(long)]
+    pub corpus_out: Option<PathBuf>,
+    /// SiGML files (`-` for standard input).
+    #[arg(required = true)]
+    pub inputs: Vec<String>,
+}
+
+pub fn run(args: AnimateArgs) -> anyhow::Result<ExitCode> {
+    if !(args.fps.is_finite() && args.fps > 0.0 && args.fps <= 1000.0) {
+        anyhow::bail!("--fps must be a positive number up to 1000, got {}", args.fps);
+    }
+    let dir = args.avatar_dir.join(&args.avatar);
+    let common = args
+        .common
+        .clone()
+        .unwrap_or_else(|| args.avatar_dir.join("COMMON").join("config.xml"));
+    let avatar = Avatar::load(&dir, Some(&common))
+        .with_context(|| format!("loading avatar {}", dir.display()))?;
+    let rig = Rig::new(&avatar.asd, &avatar.config)
+        .with_context(|| format!("preparing avatar {} for synthesis", dir.display()))?;
+    let morphs = avatar.cas_morph_ids();
+    let options = Options { fps: args.fps };
+    let mut any_failed = false;
+    if let Some(out_dir) = &args.corpus_out {
+        std::fs::create_dir_all(out_dir)
+            .with_context(|| format!("creating {}", out_dir.display()))?;
+    } else if args.inputs.len() > 1 && args.format == Format::Cas {
+        anyhow::bail!("several inputs need --corpus-out DIR (or --format null)");
+    }
+    let stdout = std::io::stdout();
+    for input in &args.inputs {
+        let bytes = read_input(input)?;
+        let parsed = signcast_sigml::parse(&bytes);
+        for d in &parsed.diagnostics {
+            if d.is_error() {
+                eprintln!("{input}: {d}");
+                any_failed = true;
+            }
+        }
+        let mut synth = signcast_synth::synthesize_with(&parsed.document, &rig, &options);
+        synth.clip.morphs = signcast_synth::zero_morphs(&morphs);
+        report_failures(input, &parsed.document, &synth, &mut any_failed);
+        match (args.format, &args.corpus_out) {
+            (Format::Null, _) => {
+                let mut pose = signcast_clip::Pose::default();
+                let mut frames = synth.clip.frames(args.fps);
+                let mut n = 0usize;
+                while frames.next_into(&mut pose).is_some() {
+                    n += 1;
+                }
+                std::hint::black_box((n, &pose));
+            }
+            (Format::Cas, Some(out_dir)) => {
+                let path = out_dir.join(format!("{}.cas.json", stem(input)));
+                let file = std::fs::File::create(&path)
+                    .with_context(|| format!("creating {}", path.display()))?;
+                let mut w = std::io::BufWriter::new(file);
+                signcast_clip::cas::write(&synth.clip, args.fps, &mut w)
+                    .and_then(|()| w.flush())
+                    .with_context(|| format!("writing {}", path.display()))?;
+            }
+            (Format::Cas, None) => {
+                let mut w = std::io::BufWriter::new(stdout.lock());
+                signcast_clip::cas::write(&synth.clip, args.fps, &mut w)
+                    .and_then(|()| w.flush())
+                    .context("writing CAS to standard output")?;
+            }
+        }
+    }
+    Ok(if any_failed { ExitCode::from(1) } else { ExitCode::SUCCESS })
+}
+
+fn report_failures(input: &str, doc: &signcast_sigml::Document, synth: &Synthesis, any_failed: &mut bool) {
+    for f in &synth.failures {
+        let index = doc
+            .signs
+            .get(f.index)
+            .map_or(f.index, |s| s.source.sign_index);
+        eprintln!("{input}: sign {index} ({:?}) skipped: {}", f.gloss, f.message);
+        *any_failed = true;
+    }
+}
+
+fn read_input(input: &str) -> anyhow::Result<Vec<u8>> {
+    if input == "-" {
+        let mut buf = Vec::new();
+        std::io::stdin()
+            .read_to_end(&mut buf)
+            .context("reading standard input")?;
+        return Ok(buf);
+    }
+    std::fs::read(input).with_context(|| format!("reading {input}"))
+}
+
+/// `dir/NAME.sigml` → `NAME`.
+fn stem(input: &str) -> String {
+    if input == "-" {
+        return "stdin".into();
+    }
+    let name = Path::new(input)
+        .file_name()
+        .map_or_else(|| input.to_string(), |n| n.to_string_lossy().into_owned());
+    name.strip_suffix(".sigml")
+        .map_or_else(|| name.clone(), str::to_string)
+}

@@ -1,0 +1,614 @@
+//! One stream = one spawned task feeding a bounded channel. The task owns the playback
+//! clock: in paced mode a frame is due at `start + t / speed` of wall-clock time and is offered
+//! to the channel without waiting (a full channel means the client is behind: the frame is
+//! skipped and a `lagging` event queued, or the stream ends, by option); in burst mode frames
+//! go as fast as the client drains the channel. Either way only this task waits on its client,
+//! so a stalled client never holds up the server or the other streams.
+
+use std::collections::VecDeque;
+use std::sync::Arc;
+use std::sync::atomic::Ordering;
+use std::time::Duration;
+
+use signcast_clip::{Clip, Pose};
+use signcast_proto::v1::{self, stream_event::Event};
+use tokio::sync::{OwnedSemaphorePermit, mpsc, watch};
+use tokio::time::Instant;
+
+use super::errors::ApiError;
+use super::metrics::Metrics;
+use super::wire::{self, Plan};
+
+/// Events a stream may hold unread before a paced client counts as lagging (about 0.6 s at
+/// 25 fps).
+pub const PACED_QUEUE: usize = 16;
+/// Batches a burst stream may hold unread.
+pub const BURST_QUEUE: usize = 4;
+/// How long a final `end` event may wait for a full queue.
+const END_TIMEOUT: Duration = Duration::from_secs(1);
+
+/// Lifecycle of the whole server, watched by every stream.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    Running,
+    /// Stop taking new work; streams finish what is queued.
+    Draining,
+    /// The grace period is over: end now.
+    Stop,
+}
+
+/// Validated stream options.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    pub mode: v1::Mode,
+    pub fps: f32,
+    pub speed: f32,
+    pub on_lag: v1::LagPolicy,
+    pub batch: usize,
+}
+
+impl Options {
+    pub fn from_proto(o: Option<&v1::StreamOptions>) -> Result<Self, ApiError> {
+        let d = v1::StreamOptions::default();
+        let o = o.unwrap_or(&d);
+        let mode = v1::Mode::try_from(o.mode)
+            .map_err(|_| ApiError::invalid(format!("unknown mode {}", o.mode)))?;
+        let on_lag = v1::LagPolicy::try_from(o.on_lag)
+            .map_err(|_| ApiError::invalid(format!("unknown on_lag {}", o.on_lag)))?;
+        Ok(Self {
+            mode,
+            fps: check_fps(o.fps)?,
+            speed: check_speed(o.speed)?,
+            on_lag,
+            batch: match o.batch {
+                0 => 25,
+                n => (n as usize).min(1000),
+            },
+        })
+    }
+}
+
+/// Frames per second: 0 means 25; otherwise within (0, 240].
+pub fn check_fps(fps: f32) -> Result<f32, ApiError> {
+    if fps == 0.0 {
+        Ok(25.0)
+    } else if fps.is_finite() && fps > 0.0 && fps <= 240.0 {
+        Ok(fps)
+    } else {
+        Err(ApiError::invalid(format!("fps must be within (0, 240], got {fps}")))
+    }
+}
+
+/// Playback speed: 0 means 1; otherwise within [1/16, 16].
+pub fn check_speed(speed: f32) -> Result<f32, ApiError> {
+    if speed == 0.0 {
+        Ok(1.0)
+    } else if speed.is_finite() && (0.0625..=16.0).contains(&speed) {
+        Ok(speed)
+    } else {
+        Err(ApiError::invalid(format!("speed must be within [0.0625, 16], got {speed}")))
+    }
+}
+
+/// What a session tells its stream task.
+#[derive(Debug)]
+pub enum Control {
+    Enqueue(Arc<Clip>),
+    /// A command failed (e.g. bad SiGML): report it in order, carry on.
+    Error(ApiError),
+    Interrupt,
+    Pause,
+    Resume,
+    Seek(f32),
+    Speed(f32),
+}
+
+/// Holds a stream slot; frees it and updates the gauge when the stream task ends.
+#[derive(Debug)]
+pub struct Slot {
+    _permit: OwnedSemaphorePermit,
+    metrics: Arc<Metrics>,
+}
+
+impl Slot {
+    pub fn new(permit: OwnedSemaphorePermit, metrics: Arc<Metrics>) -> Self {
+        metrics.active_streams.fetch_add(1, Ordering::Relaxed);
+        metrics.streams_started.fetch_add(1, Ordering::Relaxed);
+        Self { _permit: permit, metrics }
+    }
+}
+
+impl Drop for Slot {
+    fn drop(&mut self) {
+        self.metrics.active_streams.fetch_sub(1, Ordering::Relaxed);
+    }
+}
+
+/// Everything a stream task needs.
+#[derive(Debug)]
+pub struct Spec {
+    pub header: v1::StreamHeader,
+    pub options: Options,
+    pub clips: Vec<Arc<Clip>>,
+    /// End with `completed` once nothing is playing or queued (and no control is open).
+    pub close_when_idle: bool,
+    pub metrics: Arc<Metrics>,
+    pub phase: watch::Receiver<Phase>,
+    pub slot: Slot,
+}
+
+/// Start a stream task; returns the receiving end of its bounded event queue.
+pub fn spawn(spec: Spec, control: Option<mpsc::Receiver<Control>>) -> mpsc::Receiver<v1::StreamEvent> {
+    let cap = match spec.options.mode {
+        v1::Mode::Paced => PACED_QUEUE,
+        v1::Mode::Burst => BURST_QUEUE,
+    };
+    let (tx, rx) = mpsc::channel(cap);
+    tokio::spawn(async move {
+        let mut task = Task::new(spec, tx);
+        let reason = task.run(control).await;
+        task.finish(reason).await;
+    });
+    rx
+}
+
+/// A clip being played.
+struct Playing {
+    clip_no: u32,
+    plan: Plan,
+    next: usize,
+    /// Signs whose start/end marks have gone out.
+    started: usize,
+    ended: usize,
+    key_sent: bool,
+}
+
+/// The playback clock: clip time = base_time + (now - base_instant) × speed.
+#[derive(Clone, Copy)]
+struct Clock {
+    base_instant: Instant,
+    base_time: f32,
+    speed: f32,
+}
+
+impl Clock {
+    fn time(&self, now: Instant) -> f32 {
+        self.base_time + now.saturating_duration_since(self.base_instant).as_secs_f32() * self.speed
+    }
+
+    /// The instant clip time `t` is reached.
+    fn instant(&self, t: f32) -> Instant {
+        let wall = ((t - self.base_time) / self.speed).max(0.0);
+        self.base_instant + Duration::from_secs_f32(wall)
+    }
+
+    fn rebase(&mut self, now: Instant, t: f32) {
+        self.base_instant = now;
+        self.base_time = t;
+    }
+}
+
+/// What woke the stream task.
+enum Wake {
+    Phase,
+    Stop,
+    Command(Option<Control>),
+    Closed,
+    Permit(mpsc::OwnedPermit<v1::StreamEvent>),
+    Tick,
+}
+
+struct Task {
+    out: mpsc::Sender<v1::StreamEvent>,
+    options: Options,
+    header: Option<v1::StreamHeader>,
+    queue: VecDeque<Arc<Clip>>,
+    playing: Option<Playing>,
+    clock: Clock,
+    paused: bool,
+    close_when_idle: bool,
+    clips_started: u32,
+    pending: VecDeque<v1::StreamEvent>,
+    pose: Pose,
+    frames_sent: u64,
+    frames_skipped: u64,
+    lagging: bool,
+    metrics: Arc<Metrics>,
+    phase: watch::Receiver<Phase>,
+    _slot: Slot,
+}
+
+fn event(e: Event) -> v1::StreamEvent {
+    v1::StreamEvent { event: Some(e) }
+}
+
+impl Task {
+    fn new(spec: Spec, out: mpsc::Sender<v1::StreamEvent>) -> Self {
+        Self {
+            out,
+            options: spec.options,
+            header: Some(spec.header),
+            queue: spec.clips.into(),
+            playing: None,
+            clock: Clock { base_instant: Instant::now(), base_time: 0.0, speed: spec.options.speed },
+            paused: false,
+            close_when_idle: spec.close_when_idle,
+            clips_started: 0,
+            pending: VecDeque::new(),
+            pose: Pose::default(),
+            frames_sent: 0,
+            frames_skipped: 0,
+            lagging: false,
+            metrics: spec.metrics,
+            phase: spec.phase,
+            _slot: spec.slot,
+        }
+    }
+
+    fn paced(&self) -> bool {
+        self.options.mode == v1::Mode::Paced
+    }
+
+    /// Play until the stream is over; returns why.
+    async fn run(&mut self, mut control: Option<mpsc::Receiver<Control>>) -> v1::end::Reason {
+        use v1::end::Reason;
+        if let Some(h) = self.header.take() {
+            self.pending.push_back(event(Event::Header(h)));
+        }
+        loop {
+            let phase = *self.phase.borrow();
+            if phase == Phase::Stop {
+                return Reason::Shutdown;
+            }
+            if self.playing.is_none() {
+                if let Some(clip) = self.queue.pop_front() {
+                    self.start_clip(clip);
+                } else if self.pending.is_empty() {
+                    if control.is_none() && self.close_when_idle {
+                        return Reason::Completed;
+                    }
+                    if phase == Phase::Draining {
+                        return Reason::Shutdown;
+                    }
+                }
+            }
+            // Work that is ready now: events to flush, or the next burst batch.
+            let burst_ready = !self.paced() && !self.paused && self.playing.is_some();
+            let has_pending = !self.pending.is_empty();
+            let due = match (&self.playing, self.paused, self.paced()) {
+                (Some(p), false, true) => Some(self.clock.instant(p.plan.time(p.next))),
+                _ => None,
+            };
+            let far = Instant::now() + Duration::from_secs(3600);
+            let wake = {
+                let want_permit = (has_pending || burst_ready) && (!self.paced() || due.is_none());
+                let out = &self.out;
+                let phase = &mut self.phase;
+                tokio::select! {
+                    biased;
+                    changed = phase.changed() => match changed {
+                        Ok(()) => Wake::Phase,
+                        Err(_) => Wake::Stop,
+                    },
+                    cmd = recv(&mut control), if control.is_some() => Wake::Command(cmd),
+                    _ = out.closed() => Wake::Closed,
+                    permit = out.clone().reserve_owned(), if want_permit => match permit {
+                        Ok(p) => Wake::Permit(p),
+                        Err(_) => Wake::Closed,
+                    },
+                    _ = tokio::time::sleep_until(due.unwrap_or(far)), if due.is_some() => Wake::Tick,
+                }
+            };
+            match wake {
+                Wake::Phase => {
+                    if *self.phase.borrow() == Phase::Stop {
+                        return Reason::Shutdown;
+                    }
+                }
+                Wake::Stop => return Reason::Shutdown,
+                Wake::Command(Some(c)) => self.command(c),
+                Wake::Command(None) => {
+                    // The client will send no more commands: finish what is queued.
+                    control = None;
+                    self.close_when_idle = true;
+                }
+                Wake::Closed => return Reason::Closed,
+                Wake::Permit(permit) => {
+                    if self.pending.is_empty() {
+                        self.burst_step();
+                    }
+                    if let Some(ev) = self.pending.pop_front() {
+                        permit.send(ev);
+                    }
+                }
+                Wake::Tick => {
+                    if let Some(reason) = self.paced_step() {
+                        return reason;
+                    }
+                }
+            }
+        }
+    }
+
+    fn start_clip(&mut self, clip: Arc<Clip>) {
+        let plan = Plan::new(clip, self.options.fps);
+        let clip_no = self.clips_started;
+        self.clips_started += 1;
+        self.pending.push_back(event(Event::ClipStart(plan.clip_start(clip_no))));
+        self.clock.rebase(Instant::now(), 0.0);
+        self.playing = Some(Playing { clip_no, plan, next: 0, started: 0, ended: 0, key_sent: false });
+    }
+
+    /// Sign marks due by clip time `t`, in time order.
+    fn marks_until(&mut self, t: f32, all: bool) {
+        let Some(p) = self.playing.as_mut() else { return };
+        let signs = &p.plan.clip.signs;
+        loop {
+            let next_start = signs.get(p.started).filter(|s| all || s.start <= t);
+            let next_end = signs.get(p.ended).filter(|s| (all || s.end <= t) && p.ended < p.started);
+            let (kind, i) = match (next_start, next_end) {
+                (_, Some(e)) if next_start.is_none_or(|s| e.end <= s.start) => (v1::sign_mark::Kind::End, p.ended),
+                (Some(_), _) => (v1::sign_mark::Kind::Start, p.started),
+                (None, None) => break,
+                (None, Some(_)) => (v1::sign_mark::Kind::End, p.ended),
+            };
+            let Some(s) = signs.get(i) else { break };
+            let time = if kind == v1::sign_mark::Kind::Start { s.start } else { s.end };
+            self.pending.push_back(event(Event::Sign(v1::SignMark {
+                kind: kind as i32,
+                clip: p.clip_no,
+                sign: u32::try_from(i).unwrap_or(u32::MAX),
+                gloss: s.gloss.clone(),
+                time,
+            })));
+            if kind == v1::sign_mark::Kind::Start {
+                p.started += 1;
+            } else {
+                p.ended += 1;
+            }
+        }
+    }
+
+    /// End marks for the signs that have started and not ended.
+    fn close_open_signs(&mut self) {
+        let Some(p) = self.playing.as_mut() else { return };
+        while p.ended < p.started {
+            let Some(s) = p.plan.clip.signs.get(p.ended) else { break };
+            self.pending.push_back(event(Event::Sign(v1::SignMark {
+                kind: v1::sign_mark::Kind::End as i32,
+                clip: p.clip_no,
+                sign: u32::try_from(p.ended).unwrap_or(u32::MAX),
+                gloss: s.gloss.clone(),
+                time: s.end,
+            })));
+            p.ended += 1;
+        }
+    }
+
+    /// Close the current clip: remaining sign ends, then the next clip.
+    fn end_clip(&mut self) {
+        self.marks_until(f32::INFINITY, true);
+        self.playing = None;
+    }
+
+    /// Burst: the next batch of frames (with the sign marks before them) into `pending`.
+    fn burst_step(&mut self) {
+        let batch = self.options.batch.max(1);
+        let mut frames = Vec::with_capacity(batch);
+        while frames.len() < batch {
+            let Some(p) = self.playing.as_ref() else { break };
+            if p.next >= p.plan.frame_count {
+                break;
+            }
+            let t = p.plan.time(p.next);
+            let before = self.pending.len();
+            self.marks_until(t, false);
+            if self.pending.len() > before && !frames.is_empty() {
+                // Keep marks in order with frames: send what we have first.
+                let marks: Vec<_> = self.pending.drain(before..).collect();
+                self.pending.push_back(event(Event::Frames(v1::FrameBatch { frames: std::mem::take(&mut frames) })));
+                self.pending.extend(marks);
+            }
+            let Some(p) = self.playing.as_mut() else { break };
+            let key = !p.key_sent;
+            frames.push(p.plan.frame(p.clip_no, p.next, key, &mut self.pose));
+            p.key_sent = true;
+            p.next += 1;
+        }
+        let n = frames.len() as u64;
+        if !frames.is_empty() {
+            self.pending.push_back(event(Event::Frames(v1::FrameBatch { frames })));
+        }
+        self.frames_sent += n;
+        self.metrics.frames_sent.fetch_add(n, Ordering::Relaxed);
+        if self.playing.as_ref().is_some_and(|p| p.next >= p.plan.frame_count) {
+            self.end_clip();
+        }
+    }
+
+    /// Paced: the frame now due, offered without waiting. Returns a reason to end the stream.
+    fn paced_step(&mut self) -> Option<v1::end::Reason> {
+        let now = Instant::now();
+        let Some(p) = self.playing.as_mut() else { return None };
+        if p.next >= p.plan.frame_count {
+            self.end_clip();
+            return None;
+        }
+        // If this task woke late, frames that are already past are dropped so the stream
+        // keeps wall-clock time.
+        let t_now = self.clock.time(now);
+        let latest = ((t_now * p.plan.fps + 1e-3).floor().max(0.0) as usize).min(p.plan.frame_count - 1);
+        let index = latest.max(p.next);
+        let overdue = index - p.next;
+        let due_at = self.clock.instant(p.plan.time(index));
+        self.metrics
+            .frame_lateness_seconds
+            .observe(now.saturating_duration_since(due_at).as_secs_f64());
+        let t = p.plan.time(index);
+        p.next = index + 1;
+        self.marks_until(t, false);
+        let Some(p) = self.playing.as_mut() else { return None };
+        let key = !p.key_sent;
+        let frame = p.plan.frame(p.clip_no, index, key, &mut self.pose);
+        let clip_no = p.clip_no;
+        let finished = p.next >= p.plan.frame_count;
+        let mut skipped = overdue as u64;
+
+        // Events first, in order; the frame only if all of them fit.
+        while let Some(ev) = self.pending.pop_front() {
+            match self.out.try_send(ev) {
+                Ok(()) => {}
+                Err(mpsc::error::TrySendError::Full(ev)) => {
+                    self.pending.push_front(ev);
+                    break;
+                }
+                Err(mpsc::error::TrySendError::Closed(_)) => return Some(v1::end::Reason::Closed),
+            }
+        }
+        let sent = self.pending.is_empty()
+            && match self.out.try_send(event(Event::Frames(v1::FrameBatch { frames: vec![frame] }))) {
+                Ok(()) => true,
+                Err(mpsc::error::TrySendError::Full(_)) => false,
+                Err(mpsc::error::TrySendError::Closed(_)) => return Some(v1::end::Reason::Closed),
+            };
+        if sent {
+            self.frames_sent += 1;
+            self.metrics.frames_sent.fetch_add(1, Ordering::Relaxed);
+            if let Some(p) = self.playing.as_mut() {
+                p.key_sent = true;
+            }
+            self.lagging = false;
+        } else {
+            skipped += 1;
+        }
+        if skipped > 0 {
+            self.frames_skipped += skipped;
+            self.metrics.frames_skipped.fetch_add(skipped, Ordering::Relaxed);
+        }
+        if !sent && !self.lagging {
+            self.lagging = true;
+            self.pending.push_back(event(Event::Lagging(v1::Lagging {
+                clip: clip_no,
+                skipped: u32::try_from(self.frames_skipped).unwrap_or(u32::MAX),
+                resume_at: u32::try_from(index + 1).unwrap_or(u32::MAX),
+            })));
+            if self.options.on_lag == v1::LagPolicy::End {
+                return Some(v1::end::Reason::Lagging);
+            }
+        }
+        if finished {
+            self.end_clip();
+        }
+        None
+    }
+
+    fn state_event(&mut self) {
+        let state = v1::State {
+            paused: self.paused,
+            speed: self.clock.speed,
+            queued: u32::try_from(self.queue.len()).unwrap_or(u32::MAX),
+        };
+        self.pending.push_back(event(Event::State(state)));
+    }
+
+    fn command(&mut self, c: Control) {
+        let now = Instant::now();
+        match c {
+            Control::Enqueue(clip) => {
+                self.queue.push_back(clip);
+                self.state_event();
+            }
+            Control::Error(e) => self.pending.push_back(event(Event::Error(e.to_proto()))),
+            Control::Interrupt => {
+                self.queue.clear();
+                if self.playing.is_some() {
+                    self.end_clip();
+                }
+                self.state_event();
+            }
+            Control::Pause => {
+                if !self.paused {
+                    let t = self.clock.time(now);
+                    self.clock.rebase(now, t);
+                    self.paused = true;
+                }
+                self.state_event();
+            }
+            Control::Resume => {
+                if self.paused {
+                    let t = self.clock.base_time;
+                    self.clock.rebase(now, t);
+                    self.paused = false;
+                }
+                self.state_event();
+            }
+            Control::Seek(t) => {
+                if let Some(p) = self.playing.as_ref() {
+                    // The sign playing now ends here; marks between the old and the new
+                    // position are not replayed.
+                    let t = t.clamp(0.0, p.plan.clip.duration);
+                    let next = ((t * p.plan.fps - 1e-3).ceil().max(0.0) as usize).min(p.plan.frame_count);
+                    let t = p.plan.time(next);
+                    self.close_open_signs();
+                    if let Some(p) = self.playing.as_mut() {
+                        p.next = next;
+                        p.started = p.plan.clip.signs.partition_point(|s| s.start < t);
+                        p.ended = p.plan.clip.signs.partition_point(|s| s.end <= t).min(p.started);
+                    }
+                    self.clock.rebase(now, t);
+                }
+                self.state_event();
+            }
+            Control::Speed(s) => {
+                let t = if self.paused { self.clock.base_time } else { self.clock.time(now) };
+                self.clock.rebase(now, t);
+                self.clock.speed = s;
+                self.state_event();
+            }
+        }
+    }
+
+    /// Flush what is pending (briefly) and send the `end` event.
+    async fn finish(&mut self, reason: v1::end::Reason) {
+        if reason == v1::end::Reason::Closed {
+            return;
+        }
+        let end = event(Event::End(v1::End {
+            reason: reason as i32,
+            frames_sent: self.frames_sent,
+            frames_skipped: self.frames_skipped,
+        }));
+        self.pending.push_back(end);
+        let out = self.out.clone();
+        let pending = std::mem::take(&mut self.pending);
+        let _ = tokio::time::timeout(END_TIMEOUT, async move {
+            for ev in pending {
+                if out.send(ev).await.is_err() {
+                    break;
+                }
+            }
+        })
+        .await;
+    }
+}
+
+async fn recv(control: &mut Option<mpsc::Receiver<Control>>) -> Option<Control> {
+    match control {
+        Some(rx) => rx.recv().await,
+        None => std::future::pending().await,
+    }
+}
+
+/// The header for a stream of `avatar`'s clips (bone and morph order of its rig).
+pub fn header_for(avatar: &super::registry::AvatarEntry, options: &Options) -> v1::StreamHeader {
+    let template = Clip {
+        bones: Vec::new(),
+        morphs: Vec::new(),
+        signs: Vec::new(),
+        duration: 0.0,
+    };
+    let mut h = wire::header(&avatar.name, &template, options.fps, options.speed, options.mode);
+    h.bones = avatar.bones.iter().map(|b| b.name.clone()).collect();
+    h.morphs = avatar.morphs.clone();
+    h
+}

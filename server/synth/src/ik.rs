@@ -1,0 +1,92 @@
+//! Arm inverse kinematics: shoulder, elbow and wrist rotations that put the wrist joint at a
+//! target with the hand in a given world orientation, with a natural elbow (down, slightly out
+//! and back) and the reach kept inside the arm's length.
+
+use glam::{Mat3, Quat, Vec3};
+
+use crate::skeleton::{Arm, Hand, Skeleton, World};
+
+/// Local rotations of one arm's driven joints.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArmPose {
+    pub upper: Quat,
+    pub lower: Quat,
+    pub wrist: Quat,
+}
+
+/// Shortest shoulder-to-wrist distance kept, as a fraction of full reach (config
+/// `reachNearHard`), and the largest (an elbow never locks fully straight).
+const NEAR: f32 = 0.16;
+const FAR: f32 = 0.995;
+
+/// Solves the arm of `hand` so that its wrist joint reaches `wrist_target` (clamped to the
+/// reachable shell) and the hand has world rotation `hand_rot`. `rest` is the world of the
+/// body with the clavicles at rest.
+pub fn solve(sk: &Skeleton, rest: &World, hand: Hand, wrist_target: Vec3, hand_rot: Quat) -> ArmPose {
+    let arm = &sk.arms[hand.index()];
+    let shoulder = rest.pos[arm.upper];
+    let clavicle_rot = rest.rot[arm.clavicle];
+    let (a, b) = (arm.upper_len, arm.fore_len);
+    let mut d = wrist_target - shoulder;
+    let reach = a + b;
+    let min = ((a - b).abs() + 1e-3).max(NEAR * reach);
+    let mut dist = d.length();
+    if dist < 1e-6 {
+        d = Vec3::new(0.0, -1.0, 0.0);
+        dist = min;
+    }
+    let dist_c = dist.clamp(min, FAR * reach);
+    let u = d / dist;
+    let x = (a * a - b * b + dist_c * dist_c) / (2.0 * dist_c);
+    let r = (a * a - x * x).max(0.0).sqrt();
+    let pole = elbow_pole(hand);
+    let mut perp = pole - u * pole.dot(u);
+    if perp.length() < 1e-4 {
+        perp = Vec3::NEG_Z - u * (-u.z);
+    }
+    let perp = perp.normalize_or_zero();
+    let elbow = shoulder + u * x + perp * r;
+    let wrist = shoulder + u * dist_c;
+    let ud = (elbow - shoulder).normalize_or_zero();
+    let fd = (wrist - elbow).normalize_or_zero();
+    let mut n = ud.cross(fd);
+    if n.length() < 1e-4 {
+        n = ud.cross(perp);
+    }
+    let n = n.normalize_or_zero();
+    let upper_world = frame_rotation(arm_axis(sk, arm.lower), arm.hinge_upper, ud, n);
+    let lower_world = frame_rotation(arm_axis(sk, arm.wrist), arm.hinge_lower, fd, n);
+    ArmPose {
+        upper: (clavicle_rot.inverse() * upper_world).normalize(),
+        lower: (upper_world.inverse() * lower_world).normalize(),
+        wrist: (lower_world.inverse() * hand_rot).normalize(),
+    }
+}
+
+/// Where the elbow prefers to point: down, a little outwards and backwards.
+fn elbow_pole(hand: Hand) -> Vec3 {
+    Vec3::new(0.35 * hand.outward(), -1.0, -0.25).normalize()
+}
+
+/// The bone's axis in its parent's frame (the child joint's offset direction).
+fn arm_axis(sk: &Skeleton, child: usize) -> Vec3 {
+    let v = sk.offsets[child].normalize_or_zero();
+    if v == Vec3::ZERO { Vec3::X } else { v }
+}
+
+/// The rotation taking the local pair (axis, hinge) to the world pair (axis_w, hinge_w).
+fn frame_rotation(axis: Vec3, hinge: Vec3, axis_w: Vec3, hinge_w: Vec3) -> Quat {
+    let h = (hinge - axis * hinge.dot(axis)).normalize_or_zero();
+    let hw = (hinge_w - axis_w * hinge_w.dot(axis_w)).normalize_or_zero();
+    let local = Mat3::from_cols(axis, h, axis.cross(h));
+    let world = Mat3::from_cols(axis_w, hw, axis_w.cross(hw));
+    Quat::from_mat3(&(world * local.transpose())).normalize()
+}
+
+/// The wrist position an arm pose gives (forward kinematics of the driven chain).
+pub fn wrist_position(sk: &Skeleton, rest: &World, arm: &Arm, pose: &ArmPose) -> Vec3 {
+    let ru = rest.rot[arm.clavicle] * pose.upper;
+    let elbow = rest.pos[arm.upper] + ru * sk.offsets[arm.lower];
+    let rl = ru * pose.lower;
+    elbow + rl * sk.offsets[arm.wrist]
+}

@@ -1,0 +1,373 @@
+//! Locations: where a hand goes for a SiGML location — sites on the head and face (the hand's
+//! contact point on the site, or a hand's breadth in front of it), the torso grid of signing
+//! space (rows at shoulders, chest, stomach…, columns centre / at / beside, layers close /
+//! ordinary / arm extended, spaced by config's `signingspace`), and sites on the arms and
+//! hands from asd.xml.
+//!
+//! Calibrated on Animgen's output for anna: the palm centre is what sits on a signing-space
+//! grid point, the row spacing is `vert_spacing` × arm length, the layers are `nearbelly` and
+//! `inout_spacing` × arm length in front of the chest, and a sign "at" the right is
+//! `horiz_spacing` × half the shoulder width out, a little more in the outer layers.
+
+use glam::Vec3;
+use signcast_sigml::document::{BodyContact, BodyLocation, BodySite, HandLocation, HandSite, Side};
+
+use crate::skeleton::{Hand, Skeleton, World};
+
+/// Signing-space parameters in metres, derived from the skeleton and config.
+#[derive(Debug, Clone)]
+pub struct Space {
+    /// Shoulder-joint height.
+    pub shoulder_y: f32,
+    /// Half the distance between the shoulder joints.
+    pub half_shoulders: f32,
+    /// Shoulder to wrist length.
+    pub arm_len: f32,
+    /// Row spacing.
+    pub vert: f32,
+    /// Column spacing (the "at" column).
+    pub horiz: f32,
+    /// Depth of the chest surface and the three layers in front of it.
+    pub chest_z: f32,
+    pub close_z: f32,
+    pub layer: f32,
+    /// Distance kept from a head site for `close`.
+    pub head_distance: f32,
+    /// A straight movement of medium size.
+    pub move_size: f32,
+    /// Height of chin and head top.
+    pub chin_y: f32,
+    pub headtop_y: f32,
+}
+
+/// Signing-space settings from config (`signingspace`), with COMMON's values as defaults.
+#[derive(Debug, Clone, Copy)]
+pub struct SpaceConfig {
+    pub horiz_spacing: f32,
+    pub vert_spacing: f32,
+    pub inout_spacing: f32,
+    pub nearbelly: f32,
+    pub head_distance: f32,
+}
+
+impl Default for SpaceConfig {
+    fn default() -> Self {
+        Self {
+            horiz_spacing: 0.8,
+            vert_spacing: 0.25,
+            inout_spacing: 0.15,
+            nearbelly: 0.3,
+            head_distance: 0.10,
+        }
+    }
+}
+
+/// The standard straight movement as a fraction of arm length (Animgen: 17.6 cm on anna's
+/// 61 cm arm).
+const MOVE_PER_ARM: f32 = 0.2885;
+
+impl Space {
+    pub fn new(sk: &Skeleton, rest: &World, cfg: &SpaceConfig) -> Space {
+        let arm = &sk.arms[Hand::Dominant.index()];
+        let left = &sk.arms[Hand::Nondominant.index()];
+        let shoulder = rest.pos[arm.upper];
+        let shoulder_l = rest.pos[left.upper];
+        let half = ((shoulder_l.x - shoulder.x).abs() * 0.5).max(0.05);
+        let arm_len = arm.upper_len + arm.fore_len;
+        let site_y = |name: &str, dflt: f32| sk.site_world(rest, name).map_or(dflt, |p| p.y);
+        let chest_z = sk.site_world(rest, "T-CC").map_or(0.15 * arm_len, |p| p.z);
+        Space {
+            shoulder_y: shoulder.y,
+            half_shoulders: half,
+            arm_len,
+            vert: cfg.vert_spacing * arm_len,
+            horiz: cfg.horiz_spacing * half,
+            chest_z,
+            close_z: chest_z + cfg.nearbelly * arm_len,
+            layer: cfg.inout_spacing * arm_len,
+            head_distance: cfg.head_distance,
+            move_size: MOVE_PER_ARM * arm_len,
+            chin_y: site_y("S-chin-C", shoulder.y + 0.15),
+            headtop_y: site_y("S-headtop-C", shoulder.y + 0.4),
+        }
+    }
+}
+
+/// Where a hand goes: a world point for one of its own sites.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Target {
+    pub point: Vec3,
+    /// The part of the moving hand that is put at `point`.
+    pub hand_point: HandPoint,
+}
+
+/// A point of the moving hand.
+#[derive(Debug, Clone, PartialEq)]
+pub enum HandPoint {
+    /// The palm centre (grid locations).
+    Palm,
+    /// The handshape's own contact point (index tip for finger2, …).
+    Default,
+    /// Named sites of the moving hand, averaged (their names with `x` for the side letter).
+    Sites(Vec<String>),
+}
+
+/// The layer of a contact: 0 close, 1 ordinary, 2 arm extended.
+fn layer(contact: Option<BodyContact>) -> f32 {
+    match contact {
+        Some(BodyContact::Close) => 0.0,
+        Some(BodyContact::Armextended) => 2.0,
+        _ => 1.0,
+    }
+}
+
+fn is_face(site: BodySite) -> bool {
+    use BodySite::*;
+    matches!(
+        site,
+        Forehead
+            | Eyebrows
+            | Eyes
+            | Uppereyelid
+            | Lowereyelid
+            | Nose
+            | Nostrils
+            | Lips
+            | Upperlip
+            | Lowerlip
+            | Tongue
+            | Teeth
+            | Upperteeth
+            | Lowerteeth
+            | Chin
+            | Underchin
+            | Ear
+            | Earlobe
+            | Cheek
+    )
+}
+
+/// The asd name stem of a face site.
+fn face_stem(site: BodySite) -> &'static str {
+    use BodySite::*;
+    match site {
+        Forehead => "S-forehead",
+        Eyebrows => "S-eyebrows",
+        Eyes => "S-eyes",
+        Uppereyelid => "S-uppereyelid",
+        Lowereyelid => "S-lowereyelid",
+        Nose => "S-nose",
+        Nostrils => "S-nostrils",
+        Lips => "S-lips",
+        Upperlip => "S-upperlip",
+        Lowerlip => "S-lowerlip",
+        Tongue => "S-tongue",
+        Teeth => "S-teeth",
+        Upperteeth => "S-upperteeth",
+        Lowerteeth => "S-lowerteeth",
+        Chin => "S-chin",
+        Underchin => "S-underchin",
+        Ear => "S-ear",
+        Earlobe => "S-earlobe",
+        Cheek => "S-cheek",
+        _ => "S-nose",
+    }
+}
+
+/// Column offset along −X (towards the dominant side) for a side: 0 centre, 1 at, 2 beside.
+fn column(side: Option<Side>) -> f32 {
+    match side {
+        Some(Side::RightAt) => 1.0,
+        Some(Side::RightBeside) => 2.0,
+        Some(Side::LeftAt) => -1.0,
+        Some(Side::LeftBeside) => -2.0,
+        _ => 0.0,
+    }
+}
+
+/// A world point for a body location, for the dominant hand (mirror it for the other hand of
+/// a symmetric sign).
+pub fn body_target(sk: &Skeleton, rest: &World, sp: &Space, loc: &BodyLocation) -> Target {
+    let first = single_body_target(sk, rest, sp, loc.location, loc.side, loc.contact);
+    match loc.second_location {
+        Some(second) => {
+            let b = single_body_target(sk, rest, sp, Some(second), loc.second_side, loc.contact);
+            Target {
+                point: (first.point + b.point) * 0.5,
+                hand_point: first.hand_point,
+            }
+        }
+        None => first,
+    }
+}
+
+fn single_body_target(
+    sk: &Skeleton,
+    rest: &World,
+    sp: &Space,
+    site: Option<BodySite>,
+    side: Option<Side>,
+    contact: Option<BodyContact>,
+) -> Target {
+    let col = column(side);
+    let site = site.unwrap_or(BodySite::Neutralspace);
+    if is_face(site) {
+        return face_target(sk, rest, sp, site, side, contact);
+    }
+    if contact == Some(BodyContact::Touch) {
+        if let Some(t) = torso_touch(sk, rest, site, col) {
+            return t;
+        }
+    }
+    use BodySite::*;
+    let y = match site {
+        Headtop => sp.headtop_y,
+        Head => sp.shoulder_y + 1.65 * sp.vert,
+        Neck => (sp.shoulder_y + sp.chin_y) * 0.5,
+        Shouldertop => sp.shoulder_y + 0.33 * sp.vert,
+        Shoulders => sp.shoulder_y,
+        Chest | Neutralspace => sp.shoulder_y - sp.vert,
+        Stomach => sp.shoulder_y - 2.0 * sp.vert,
+        Belowstomach => sp.shoulder_y - 2.93 * sp.vert,
+        Upperarm | Elbow | Elbowinside | Lowerarm => sp.shoulder_y - sp.vert,
+        _ => sp.shoulder_y - sp.vert,
+    };
+    let lay = layer(contact);
+    let z = sp.close_z + lay * sp.layer;
+    // The outer layers spread sideways a little (Animgen: ×1.17 per layer).
+    let spread = 1.0 + 0.17 * lay;
+    let x = -col * sp.horiz * spread;
+    // Shouldertop with no side is still over the dominant shoulder.
+    let x = if site == Shouldertop && col == 0.0 { -sp.horiz * spread } else { x };
+    Target {
+        point: Vec3::new(x, y, z),
+        hand_point: HandPoint::Palm,
+    }
+}
+
+fn torso_touch(sk: &Skeleton, rest: &World, site: BodySite, col: f32) -> Option<Target> {
+    use BodySite::*;
+    let row = match site {
+        Shoulders => "S",
+        Chest => "C",
+        Stomach => "A",
+        Belowstomach => "B",
+        _ => return None,
+    };
+    let colname = match col as i32 {
+        1 => "R",
+        2 => "RR",
+        -1 => "L",
+        -2 => "LL",
+        _ => "C",
+    };
+    let name = format!("T-{colname}{row}");
+    let p = sk
+        .site_world(rest, &name)
+        .or_else(|| sk.site_world(rest, &format!("T-C{row}")))?;
+    Some(Target {
+        point: p,
+        hand_point: HandPoint::Default,
+    })
+}
+
+fn face_target(
+    sk: &Skeleton,
+    rest: &World,
+    sp: &Space,
+    site: BodySite,
+    side: Option<Side>,
+    contact: Option<BodyContact>,
+) -> Target {
+    let stem = face_stem(site);
+    let col = column(side);
+    let suffix = if col > 0.0 { "R" } else if col < 0.0 { "L" } else { "C" };
+    let candidates = [
+        format!("{stem}-{suffix}"),
+        format!("{stem}-C"),
+        format!("{stem}-R"),
+    ];
+    let p = candidates
+        .iter()
+        .find_map(|n| sk.site_world(rest, n))
+        .unwrap_or(Vec3::new(0.0, sp.chin_y, sp.chest_z));
+    let ears = (sk.site_world(rest, "S-ear-L"), sk.site_world(rest, "S-ear-R"));
+    let centre = match ears {
+        (Some(a), Some(b)) => (a + b) * 0.5,
+        _ => Vec3::new(0.0, p.y, 0.0),
+    };
+    let normal = (p - centre).normalize_or_zero();
+    let normal = if normal == Vec3::ZERO { Vec3::Z } else { normal };
+    let mut point = p;
+    if col.abs() > 1.5 {
+        // Beside: further out to that side.
+        point.x -= col.signum() * sp.head_distance * 0.6;
+    }
+    match contact {
+        Some(BodyContact::Close) => point += normal * sp.head_distance,
+        Some(BodyContact::Armextended) => point += normal * (sp.head_distance + 2.0 * sp.layer),
+        _ => {}
+    }
+    Target {
+        point,
+        hand_point: HandPoint::Default,
+    }
+}
+
+/// Site names (with `x` standing for the hand's side letter) of a hand location: a part of the
+/// hand, a finger part of some digits, or an arm site.
+pub fn hand_sites(loc: &HandLocation) -> Vec<String> {
+    let digits: Vec<u8> = loc
+        .digits
+        .as_ref()
+        .map(|d| d.as_slice().to_vec())
+        .unwrap_or_default();
+    let palmar_side = !matches!(loc.side, Some(Side::Dorsal));
+    let pd = if palmar_side { "P" } else { "D" };
+    let per_digit = |suffix: &str| -> Vec<String> {
+        let ds: Vec<u8> = if digits.is_empty() { vec![2] } else { digits.clone() };
+        ds.iter().map(|d| format!("H-x{d}-{suffix}")).collect()
+    };
+    match loc.location {
+        None => {
+            if digits.is_empty() {
+                vec!["H-xP".into()]
+            } else {
+                per_digit("B2-P")
+            }
+        }
+        Some(site) => match site {
+            HandSite::Palm => vec!["H-xP".into()],
+            HandSite::Handback => vec!["H-xD".into()],
+            HandSite::Thumbside => vec!["H-xR".into()],
+            HandSite::Pinkyside => vec!["H-xU".into()],
+            HandSite::Wristback => vec![if palmar_side && loc.side.is_some() { "A-xWF" } else { "A-xWB" }.into()],
+            HandSite::Thumbball => vec!["H-x1-J1-P".into()],
+            HandSite::Tip => per_digit("TIP"),
+            HandSite::Nail => per_digit("B3-D"),
+            HandSite::Pad => per_digit("B3-P"),
+            HandSite::Midjoint => per_digit(&format!("J2-{pd}")),
+            HandSite::Base => per_digit(&format!("J1-{pd}")),
+            HandSite::Side => per_digit("B2-R"),
+            HandSite::Upperarm => vec![format!("A-xU{}", arm_face(loc.side))],
+            HandSite::Elbow => vec![format!("A-xE{}", arm_face(loc.side))],
+            HandSite::Elbowinside => vec!["A-xEF".into()],
+            HandSite::Lowerarm => vec![format!("A-xL{}", arm_face(loc.side))],
+        },
+    }
+}
+
+fn arm_face(side: Option<Side>) -> &'static str {
+    match side {
+        Some(Side::Palmar) | Some(Side::Front) => "F",
+        Some(Side::Back) | Some(Side::Dorsal) => "B",
+        Some(Side::Radial) | Some(Side::LeftAt) | Some(Side::LeftBeside) => "I",
+        _ => "O",
+    }
+}
+
+/// Names with the side letter filled in for `hand`.
+pub fn for_hand(names: &[String], hand: Hand) -> Vec<String> {
+    let c = hand.letter().to_string();
+    names.iter().map(|n| n.replacen('x', &c, 1)).collect()
+}

@@ -1,0 +1,756 @@
+//! Motions: each SiGML motion of one hand becomes timed strokes — a move from one hand pose to
+//! another along a path (straight, arc, zigzag or wavy, circle) with an oscillation of the
+//! wrist or the fingers on top — combined in sequence, in parallel (their changes add up),
+//! per hand (split) and repeated.
+
+use std::f32::consts::{PI, TAU};
+
+use glam::{Quat, Vec3};
+use signcast_sigml::document::{
+    CircularMotion, DirectedMotion, Direction8, HandConfig, Location, Motion, MotionKind,
+    Repetition, SimpleLocation, Size, WristMotionKind, ZigzagStyle,
+};
+
+use crate::fingers::{FingerShaper, blend};
+use crate::location::{self, HandPoint, Space, Target};
+use crate::orientation;
+use crate::posture::{self, HandPose};
+use crate::skeleton::{Hand, Skeleton, World};
+use crate::timing::{Profile, Timing};
+
+/// The shape of a stroke on top of the straight blend from start to end pose.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Path {
+    Line,
+    /// A bow: the mid point is pushed out by `bulge`.
+    Arc { bulge: Vec3 },
+    /// Side-to-side `amp` for `cycles` waves (wavy: smooth, zigzag: sharp).
+    Zigzag { amp: Vec3, cycles: f32, wavy: bool },
+    /// Round `centre` about `axis` by `angle` radians.
+    Circle { centre: Vec3, axis: Vec3, angle: f32 },
+    /// The hand rocks about an axis of its own frame.
+    Wrist { axis_local: Vec3, amp1: f32, amp2: f32, cycles: f32 },
+    /// The base joints of some fingers bend to and fro, one after another.
+    Fingers { joints: Vec<(usize, Vec3)>, amp1: f32, amp2: f32, cycles: f32 },
+}
+
+/// One move of a hand between two times.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stroke {
+    pub t0: f32,
+    pub t1: f32,
+    pub from: HandPose,
+    pub to: HandPose,
+    pub path: Path,
+    pub profile: Profile,
+}
+
+/// A piece of a hand's timeline.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Item {
+    Stroke(Stroke),
+    /// Parallel parts from a common start pose; their changes add up.
+    Par {
+        t0: f32,
+        t1: f32,
+        start: HandPose,
+        parts: Vec<Vec<Item>>,
+    },
+}
+
+impl Item {
+    pub fn start(&self) -> f32 {
+        match self {
+            Item::Stroke(s) => s.t0,
+            Item::Par { t0, .. } => *t0,
+        }
+    }
+
+    pub fn end(&self) -> f32 {
+        match self {
+            Item::Stroke(s) => s.t1,
+            Item::Par { t1, .. } => *t1,
+        }
+    }
+
+    pub fn eval(&self, t: f32) -> HandPose {
+        match self {
+            Item::Stroke(s) => s.eval(t),
+            Item::Par { start, parts, .. } => {
+                let mut pose = start.clone();
+                let inv = start.rot.inverse();
+                for part in parts {
+                    let p = eval_items(part, t, start);
+                    pose.wrist += p.wrist - start.wrist;
+                    pose.rot = (p.rot * inv) * pose.rot;
+                    for ((f, pf), sf) in pose.fingers.iter_mut().zip(&p.fingers).zip(&start.fingers) {
+                        *f = (*pf * sf.inverse()) * *f;
+                    }
+                }
+                pose.rot = pose.rot.normalize();
+                pose
+            }
+        }
+    }
+}
+
+/// The pose of a list of contiguous items at `t` (`before` until the first item starts).
+pub fn eval_items(items: &[Item], t: f32, before: &HandPose) -> HandPose {
+    let Some(first) = items.first() else {
+        return before.clone();
+    };
+    if t <= first.start() {
+        return first.eval(first.start());
+    }
+    let i = items.partition_point(|it| it.start() <= t);
+    let it = &items[i.saturating_sub(1)];
+    it.eval(t.min(it.end()))
+}
+
+/// The pose at the end of a list of items.
+pub fn end_pose(items: &[Item], before: &HandPose) -> HandPose {
+    items.last().map_or_else(|| before.clone(), |it| it.eval(it.end()))
+}
+
+impl Stroke {
+    pub fn eval(&self, t: f32) -> HandPose {
+        let span = self.t1 - self.t0;
+        let u = if span > 1e-6 { ((t - self.t0) / span).clamp(0.0, 1.0) } else { 1.0 };
+        let s = self.profile.at(u);
+        let mut wrist = self.from.wrist.lerp(self.to.wrist, s);
+        let mut rot = nlerp(self.from.rot, self.to.rot, s);
+        let mut fingers = blend(&self.from.fingers, &self.to.fingers, s);
+        match &self.path {
+            Path::Line => {}
+            Path::Arc { bulge } => wrist += *bulge * (4.0 * s * (1.0 - s)),
+            Path::Zigzag { amp, cycles, wavy } => {
+                let phase = s * cycles;
+                let w = if *wavy {
+                    (TAU * phase).sin()
+                } else {
+                    // Triangle wave through zero at the ends.
+                    let f = (phase + 0.25).fract();
+                    if f < 0.5 { 4.0 * f - 1.0 } else { 3.0 - 4.0 * f }
+                };
+                wrist += *amp * w;
+            }
+            Path::Circle { centre, axis, angle } => {
+                let r = self.from.wrist - *centre;
+                let q = Quat::from_axis_angle(*axis, angle * s);
+                wrist = *centre + q * r + (self.to.wrist - self.from.wrist) * s;
+            }
+            Path::Wrist {
+                axis_local,
+                amp1,
+                amp2,
+                cycles,
+            } => {
+                let a = oscillation(u, *amp1, *amp2, *cycles);
+                rot = rot * Quat::from_axis_angle(*axis_local, a);
+            }
+            Path::Fingers {
+                joints,
+                amp1,
+                amp2,
+                cycles,
+            } => {
+                let n = joints.len().max(1) as f32;
+                for (k, (j, axis)) in joints.iter().enumerate() {
+                    // Successive fingers lag by a fraction of a cycle.
+                    let lag = k as f32 / n * 0.5 / cycles.max(0.5);
+                    let a = oscillation((u - lag).max(0.0), *amp1, *amp2, *cycles);
+                    if let Some(f) = fingers.get_mut(*j) {
+                        *f = *f * Quat::from_axis_angle(*axis, a);
+                    }
+                }
+            }
+        }
+        let _ = &mut rot;
+        HandPose { wrist, rot, fingers }
+    }
+}
+
+fn nlerp(a: Quat, b: Quat, s: f32) -> Quat {
+    let b = if a.dot(b) < 0.0 { -b } else { b };
+    a.lerp(b, s).normalize()
+}
+
+/// A to-and-fro angle: `amp1` one way, `amp2` (negative) the other, `cycles` times, easing in
+/// and out over the first and last quarter cycle.
+fn oscillation(u: f32, amp1: f32, amp2: f32, cycles: f32) -> f32 {
+    let phase = TAU * cycles * u;
+    let s = phase.sin();
+    let env = (u * cycles * 4.0).min((1.0 - u) * cycles * 4.0).clamp(0.0, 1.0);
+    env * if s >= 0.0 { amp1 * s } else { -amp2 * s }
+}
+
+/// Geometry factors of `gesturegeometry` (COMMON's values by default).
+#[derive(Debug, Clone, Copy)]
+pub struct Geometry {
+    pub straight_small: f32,
+    pub straight_big: f32,
+    pub circle_small: f32,
+    pub circle_medium: f32,
+    pub circle_big: f32,
+    pub zigzag_ratio: f32,
+}
+
+impl Default for Geometry {
+    fn default() -> Self {
+        Self {
+            straight_small: 0.4,
+            straight_big: 1.6,
+            circle_small: 0.2,
+            circle_medium: 0.5,
+            circle_big: 1.0,
+            zigzag_ratio: 0.33,
+        }
+    }
+}
+
+/// Everything planning one hand needs.
+#[derive(Debug)]
+pub struct Planner<'a> {
+    pub sk: &'a Skeleton,
+    pub rest: &'a World,
+    pub space: &'a Space,
+    pub timing: &'a Timing,
+    pub geometry: &'a Geometry,
+    pub shaper: &'a FingerShaper,
+    pub hand: Hand,
+    /// Mirror written directions left/right (the non-dominant hand of a mirrored sign).
+    pub mirror: bool,
+    /// The non-dominant hand's own split configuration is literal.
+    pub literal_split: bool,
+}
+
+/// The state of a hand while its motions are planned.
+#[derive(Debug, Clone)]
+pub struct State {
+    pub pose: HandPose,
+    pub cfg: HandConfig,
+}
+
+impl Planner<'_> {
+    fn dir(&self, code: &str) -> Vec3 {
+        let v = orientation::direction(code).unwrap_or(Vec3::Z);
+        if self.mirror { orientation::mirror(v) } else { v }
+    }
+
+    fn straight_size(&self, size: Option<Size>) -> f32 {
+        self.space.move_size
+            * match size {
+                Some(Size::Small) => self.geometry.straight_small,
+                Some(Size::Big) => self.geometry.straight_big,
+                None => 1.0,
+            }
+    }
+
+    /// Natural duration of a motion for this planner's hand.
+    pub fn duration(&self, m: &Motion) -> f32 {
+        let t = self.timing;
+        let k = t.manner(&m.attrs);
+        let d = match &m.kind {
+            MotionKind::Directed(d) => {
+                if d.zigzag.style.is_some() {
+                    t.zigzag * t.std_move
+                } else if d.curve.is_some() {
+                    t.curve(d.curve_size) * t.move_time()
+                } else {
+                    t.move_time()
+                }
+            }
+            MotionKind::Circular(c) => t.circle_time(c.size) * (1.0 + f32::from(c.clockplus as u8) + f32::from(c.second_clockplus as u8)),
+            MotionKind::Wrist { motion, .. } => {
+                let (_, _, cycles, per) = wrist_table(*motion);
+                cycles * per * t.std_move
+            }
+            MotionKind::Fingerplay { .. } => 2.0 * t.std_move,
+            MotionKind::ChangePosture { .. } | MotionKind::NoMotion | MotionKind::Cross(_) => t.move_time(),
+            MotionKind::Nonmanual { .. } => 0.0,
+            MotionKind::Par(ms) => ms.iter().map(|m| self.duration(m)).fold(0.0, f32::max),
+            MotionKind::Seq(ms) => ms.iter().map(|m| self.duration(m)).sum(),
+            MotionKind::Split {
+                dominant,
+                nondominant,
+            } => self.duration(dominant).max(self.duration(nondominant)),
+            MotionKind::Repeat { motion, repetition } => {
+                let d = self.duration(motion);
+                let (n, returns) = repeat_counts(repetition.repetition, repetition.second_repetition);
+                let ret = if returns_to_start(motion) { 0.0 } else { t.lax_return * d };
+                n as f32 * d + returns as f32 * ret
+                    + if matches!(repetition.repetition, Some(Repetition::Reverse)) { 0.0 } else { 0.0 }
+            }
+            MotionKind::Target { motion, .. } => self.duration(motion),
+        };
+        let d = d * k;
+        match m.attrs.timing.duration {
+            Some(fixed) if fixed.is_finite() && fixed >= 0.0 => fixed,
+            _ => d,
+        }
+    }
+
+    /// Plan `m` from the state at time `*t`, appending items and advancing `*t` and the state.
+    pub fn plan(&self, m: &Motion, st: &mut State, t: &mut f32, out: &mut Vec<Item>) {
+        let dur = self.duration(m);
+        let t0 = *t;
+        let t1 = t0 + dur;
+        match &m.kind {
+            MotionKind::Directed(d) => {
+                let to = self.directed_end(d, &st.pose);
+                let path = self.directed_path(d, &st.pose, &to);
+                let profile = if d.zigzag.style.is_some() { Profile::Linear } else { Profile::Targetted };
+                self.push(out, st, t0, t1, to, path, profile);
+            }
+            MotionKind::Circular(c) => {
+                let path = self.circle_path(c, &st.pose);
+                let to = st.pose.clone();
+                self.push(out, st, t0, t1, to, path, Profile::Linear);
+            }
+            MotionKind::Wrist { motion, size } => {
+                let (a1, a2, cycles, _) = wrist_table(*motion);
+                let k = match size {
+                    Some(Size::Small) => 0.5,
+                    Some(Size::Big) => 1.5,
+                    None => 1.0,
+                };
+                let axis_local = self.wrist_axis(*motion);
+                let path = Path::Wrist {
+                    axis_local,
+                    amp1: a1 * k,
+                    amp2: a2 * k,
+                    cycles,
+                };
+                let to = st.pose.clone();
+                self.push(out, st, t0, t1, to, path, Profile::Linear);
+            }
+            MotionKind::Fingerplay { digits } => {
+                let joints = self.fingerplay_joints(digits.as_ref().map(|d| d.as_slice()));
+                let path = Path::Fingers {
+                    joints,
+                    amp1: 0.35,
+                    amp2: -0.05,
+                    cycles: 2.0,
+                };
+                let to = st.pose.clone();
+                self.push(out, st, t0, t1, to, path, Profile::Linear);
+            }
+            MotionKind::ChangePosture { .. } | MotionKind::NoMotion | MotionKind::Cross(_) | MotionKind::Nonmanual { .. } => {
+                let to = st.pose.clone();
+                self.push(out, st, t0, t1, to, Path::Line, Profile::Targetted);
+            }
+            MotionKind::Seq(ms) => {
+                for c in ms {
+                    self.plan(c, st, t, out);
+                }
+            }
+            MotionKind::Par(ms) => {
+                let start = st.pose.clone();
+                let mut parts = Vec::new();
+                let mut cfg = st.cfg.clone();
+                for c in ms {
+                    let mut sub = State {
+                        pose: start.clone(),
+                        cfg: st.cfg.clone(),
+                    };
+                    let mut tt = t0;
+                    let mut items = Vec::new();
+                    self.plan(c, &mut sub, &mut tt, &mut items);
+                    if sub.cfg != st.cfg {
+                        cfg = sub.cfg.clone();
+                    }
+                    parts.push(items);
+                }
+                let item = Item::Par {
+                    t0,
+                    t1: t1.max(t0 + 1e-3),
+                    start,
+                    parts,
+                };
+                st.pose = item.eval(t1);
+                st.cfg = cfg;
+                out.push(item);
+            }
+            MotionKind::Split {
+                dominant,
+                nondominant,
+            } => {
+                let mine = if self.hand == Hand::Dominant { dominant } else { nondominant };
+                let inner = Planner {
+                    mirror: self.mirror && self.hand == Hand::Nondominant && !self.literal_split,
+                    ..self.clone_ref()
+                };
+                let mut tt = t0;
+                inner.plan(mine, st, &mut tt, out);
+                if tt < t1 - 1e-4 {
+                    let to = st.pose.clone();
+                    self.push(out, st, tt, t1, to, Path::Line, Profile::Linear);
+                }
+            }
+            MotionKind::Repeat { motion, repetition } => {
+                let start = st.clone();
+                let d = self.duration(motion);
+                let (n, _) = repeat_counts(repetition.repetition, repetition.second_repetition);
+                let kinds = [repetition.repetition, repetition.second_repetition];
+                let reverse = kinds.contains(&Some(Repetition::Reverse));
+                let cont = kinds
+                    .iter()
+                    .any(|k| matches!(k, Some(Repetition::Continue) | Some(Repetition::ContinueSeveral)));
+                let mut tt = t0;
+                for i in 0..n {
+                    if i > 0 {
+                        if reverse && i == 1 {
+                            // Back along the same way, as long as the motion took.
+                            let to = start.pose.clone();
+                            let back_t = tt + d;
+                            self.push(out, st, tt, back_t, to, Path::Line, Profile::Targetted);
+                            st.cfg = start.cfg.clone();
+                            tt = back_t;
+                            continue;
+                        }
+                        if !cont && !returns_to_start(motion) {
+                            let ret = self.timing.lax_return * d;
+                            let to = start.pose.clone();
+                            self.push(out, st, tt, tt + ret, to, Path::Line, Profile::Lax);
+                            st.cfg = start.cfg.clone();
+                            tt += ret;
+                        }
+                    }
+                    self.plan(motion, st, &mut tt, out);
+                }
+                if tt < t1 - 1e-4 {
+                    let to = st.pose.clone();
+                    self.push(out, st, tt, t1, to, Path::Line, Profile::Linear);
+                }
+            }
+            MotionKind::Target {
+                motion,
+                hand_configs,
+                location,
+            } => {
+                let start = st.pose.clone();
+                let mut cfg = st.cfg.clone();
+                let mut tmp = cfg.clone();
+                let changed = posture::apply_items(&mut tmp, hand_configs, self.hand);
+                if changed {
+                    cfg = tmp;
+                }
+                let mirror_cfg = self.mirror && !(self.literal_split && self.hand == Hand::Nondominant && posture::has_split(hand_configs));
+                let rot = posture::hand_rotation(self.sk, self.hand, &cfg, mirror_cfg);
+                let fingers = posture::finger_rotations(self.shaper, self.hand, &cfg);
+                // Inner motion first, from the current pose.
+                let mut sub = State {
+                    pose: start.clone(),
+                    cfg: st.cfg.clone(),
+                };
+                let mut tt = t0;
+                let mut inner = Vec::new();
+                self.plan(motion, &mut sub, &mut tt, &mut inner);
+                let inner_end = sub.pose.clone();
+                // Where the posture change puts the wrist: the palm centre stays put unless a
+                // location says otherwise.
+                let target_wrist = match location.as_ref().and_then(|l| self.target_of(l)) {
+                    Some(target) => self.wrist_for(&target, rot, &fingers, &cfg),
+                    None => {
+                        let palm_before = self.palm_world(&inner_end);
+                        let mut p = inner_end.clone();
+                        p.rot = rot;
+                        p.fingers = fingers.clone();
+                        palm_before - (self.palm_world(&p) - p.wrist)
+                    }
+                };
+                let fix = HandPose {
+                    wrist: start.wrist + (target_wrist - inner_end.wrist),
+                    rot: rot * inner_end.rot.inverse() * start.rot,
+                    fingers: fingers
+                        .iter()
+                        .zip(&inner_end.fingers)
+                        .zip(&start.fingers)
+                        .map(|((f, e), s)| (*f * e.inverse() * *s).normalize())
+                        .collect(),
+                };
+                let fix_stroke = Item::Stroke(Stroke {
+                    t0,
+                    t1: t1.max(t0 + 1e-3),
+                    from: start.clone(),
+                    to: fix,
+                    path: Path::Line,
+                    profile: Profile::Targetted,
+                });
+                let item = Item::Par {
+                    t0,
+                    t1: t1.max(t0 + 1e-3),
+                    start,
+                    parts: vec![inner, vec![fix_stroke]],
+                };
+                st.pose = item.eval(t1);
+                st.cfg = cfg;
+                out.push(item);
+            }
+        }
+        *t = t1;
+    }
+
+    fn clone_ref(&self) -> Planner<'_> {
+        Planner {
+            sk: self.sk,
+            rest: self.rest,
+            space: self.space,
+            timing: self.timing,
+            geometry: self.geometry,
+            shaper: self.shaper,
+            hand: self.hand,
+            mirror: self.mirror,
+            literal_split: self.literal_split,
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn push(&self, out: &mut Vec<Item>, st: &mut State, t0: f32, t1: f32, to: HandPose, path: Path, profile: Profile) {
+        if t1 <= t0 + 1e-5 {
+            st.pose = to;
+            return;
+        }
+        let s = Stroke {
+            t0,
+            t1,
+            from: st.pose.clone(),
+            to,
+            path,
+            profile,
+        };
+        st.pose = s.eval(t1);
+        out.push(Item::Stroke(s));
+    }
+
+    fn directed_end(&self, d: &DirectedMotion, from: &HandPose) -> HandPose {
+        let mut v = self.dir(d.direction.code()) * self.straight_size(d.size);
+        if let Some(second) = d.second_direction {
+            let w = self.dir(second.code()) * self.straight_size(d.second_size.or(d.size));
+            v = (v + w) * 0.5;
+        }
+        HandPose {
+            wrist: from.wrist + v,
+            ..from.clone()
+        }
+    }
+
+    fn directed_path(&self, d: &DirectedMotion, from: &HandPose, to: &HandPose) -> Path {
+        let chord = to.wrist - from.wrist;
+        let len = chord.length();
+        let along = chord.normalize_or_zero();
+        if let Some(style) = d.zigzag.style {
+            let k = match d.zigzag.size {
+                Some(Size::Small) => 0.6,
+                Some(Size::Big) => 2.0,
+                None => 1.0,
+            };
+            let side = perpendicular(along, if along.y.abs() > 0.7 { Vec3::X } else { Vec3::Y });
+            return Path::Zigzag {
+                amp: side * (self.geometry.zigzag_ratio * len * 0.5 * k),
+                cycles: 3.0,
+                wavy: style == ZigzagStyle::Wavy,
+            };
+        }
+        if let Some(curve) = d.curve {
+            let angle = match d.curve_size {
+                Some(Size::Small) => 1.5,
+                Some(Size::Big) => 3.14,
+                None => 2.8,
+            };
+            let code = palm_code(curve);
+            let code = if self.mirror { orientation::mirror(code) } else { code };
+            let bend = perpendicular(along, orientation::compass(along) * code);
+            let sagitta = len * 0.5 * (angle / 4.0_f32).tan();
+            return Path::Arc { bulge: bend * sagitta };
+        }
+        Path::Line
+    }
+
+    fn circle_path(&self, c: &CircularMotion, from: &HandPose) -> Path {
+        let mut axis = self.dir(c.axis.code());
+        if let Some(second) = c.second_axis {
+            axis = (axis + self.dir(second.code())).normalize_or_zero();
+        }
+        let radius = self.space.move_size
+            * match c.size {
+                Some(Size::Small) => self.geometry.circle_small,
+                Some(Size::Big) => self.geometry.circle_big,
+                None => self.geometry.circle_medium,
+            };
+        // The hand starts at the clock position `start` of the circle (default: the top as seen
+        // along the axis); the centre lies the other way.
+        let start_code = c.start.map_or(Vec3::Y, palm_code);
+        let start_code = if self.mirror { orientation::mirror(start_code) } else { start_code };
+        let start_dir = perpendicular(axis, orientation::compass(axis) * start_code);
+        let turns = 1.0 + f32::from(c.clockplus as u8) + f32::from(c.second_clockplus as u8);
+        let mut angle = TAU * turns;
+        if let (Some(s), Some(e)) = (c.start, c.end) {
+            let a = clock_angle(s);
+            let b = clock_angle(e);
+            let mut delta = (b - a).rem_euclid(TAU);
+            if delta < 1e-3 {
+                delta = TAU;
+            }
+            angle = delta + TAU * (turns - 1.0);
+        }
+        Path::Circle {
+            centre: from.wrist - start_dir * radius,
+            axis: if self.mirror { -axis } else { axis },
+            angle,
+        }
+    }
+
+    fn wrist_axis(&self, m: WristMotionKind) -> Vec3 {
+        let palm = self.sk.arms[self.hand.index()].palm_local;
+        match m {
+            WristMotionKind::Nodding => Vec3::X.cross(palm).normalize_or_zero(),
+            WristMotionKind::Swinging => palm,
+            WristMotionKind::Twisting => Vec3::X,
+            WristMotionKind::StirClockwise | WristMotionKind::StirCounterClockwise => palm,
+        }
+    }
+
+    fn fingerplay_joints(&self, digits: Option<&[u8]>) -> Vec<(usize, Vec3)> {
+        let arm = &self.sk.arms[self.hand.index()];
+        let c = self.hand.letter();
+        let codes = [(2u8, "IF1"), (3, "MF1"), (4, "RF1"), (5, "PF1")];
+        codes
+            .iter()
+            .filter(|(d, _)| digits.is_none_or(|ds| ds.contains(d)))
+            .filter_map(|(_, code)| {
+                let j = self.sk.joint(&format!("{c}{code}"))?;
+                let k = arm.fingers.iter().position(|&f| f == j)?;
+                // Bend about the finger's own palm-crossing axis (local Z).
+                Some((k, Vec3::Z))
+            })
+            .collect()
+    }
+
+    /// Where a location inside a motion puts this hand.
+    pub fn target_of(&self, loc: &Location) -> Option<Target> {
+        let body = match loc {
+            Location::BodyArm(b) => Some(b.clone()),
+            Location::Split {
+                dominant,
+                nondominant,
+            } => {
+                let mine = if self.hand == Hand::Dominant { dominant } else { nondominant };
+                match mine {
+                    SimpleLocation::BodyArm(b) => Some(b.clone()),
+                    _ => None,
+                }
+            }
+            Location::Constellation(c) => c.location.clone(),
+            _ => None,
+        }?;
+        let mut t = location::body_target(self.sk, self.rest, self.space, &body);
+        if self.mirror || (self.hand == Hand::Nondominant && matches!(loc, Location::Constellation(_))) {
+            t.point.x = -t.point.x;
+        }
+        Some(t)
+    }
+
+    /// The wrist position that puts the target's hand point on its point.
+    pub fn wrist_for(&self, target: &Target, rot: Quat, fingers: &[Quat], cfg: &HandConfig) -> Vec3 {
+        target.point - rot * self.hand_point_local(&target.hand_point, fingers, cfg)
+    }
+
+    /// A point of the hand in the wrist frame, with the given finger rotations.
+    pub fn hand_point_local(&self, hp: &HandPoint, fingers: &[Quat], cfg: &HandConfig) -> Vec3 {
+        let names: Vec<String> = match hp {
+            HandPoint::Palm => vec!["H-xP".into()],
+            HandPoint::Default => default_hand_point(cfg),
+            HandPoint::Sites(s) => s.clone(),
+        };
+        let names = location::for_hand(&names, self.hand);
+        let arm = &self.sk.arms[self.hand.index()];
+        let mut local = self.sk.bind.clone();
+        for (&j, &q) in arm.fingers.iter().zip(fingers) {
+            if let Some(slot) = local.get_mut(j) {
+                *slot = q;
+            }
+        }
+        let pts: Vec<Vec3> = names
+            .iter()
+            .filter_map(|n| self.sk.site_in_frame(&local, arm.wrist, n))
+            .collect();
+        if pts.is_empty() {
+            return Vec3::ZERO;
+        }
+        pts.iter().copied().sum::<Vec3>() / pts.len() as f32
+    }
+
+    fn palm_world(&self, pose: &HandPose) -> Vec3 {
+        pose.wrist + pose.rot * self.hand_point_local(&HandPoint::Palm, &pose.fingers, &HandConfig::default())
+    }
+}
+
+/// The handshape's own contact point: the index tip for pointing shapes, between thumb and
+/// index tips for pinches, the thumb tip for a cee, the palm centre otherwise (measured on
+/// Animgen's output for sites on the face).
+pub fn default_hand_point(cfg: &HandConfig) -> Vec<String> {
+    use signcast_sigml::document::Handshape as H;
+    match cfg.handshape {
+        Some(H::Finger2) | Some(H::Finger23) | Some(H::Finger23Spread) => vec!["H-x2-TIP".into()],
+        Some(H::Cee12) | Some(H::Cee12Open) => vec!["H-x1-TIP".into()],
+        Some(H::Pinch12) | Some(H::Pinch12Open) | Some(H::PinchAll) | Some(H::CeeAll) => {
+            vec!["H-x1-TIP".into(), "H-x2-TIP".into()]
+        }
+        _ => vec!["H-xP".into()],
+    }
+}
+
+/// (amplitude1, amplitude2, cycles, duration per cycle) of `gesturegeometry`'s wrist motions.
+fn wrist_table(m: WristMotionKind) -> (f32, f32, f32, f32) {
+    match m {
+        WristMotionKind::Nodding => (0.5, -0.3, 2.0, 1.15),
+        WristMotionKind::Swinging => (0.3, -0.2, 2.0, 1.15),
+        WristMotionKind::Twisting => (0.4, -0.4, 3.0, 0.9),
+        WristMotionKind::StirClockwise | WristMotionKind::StirCounterClockwise => (0.3, 0.0, 1.0, 1.6),
+    }
+}
+
+/// Performances and return strokes for a repetition (sigml.md §3.5.3: fromstart + fromstart is
+/// three performances; several is three).
+fn repeat_counts(first: Option<Repetition>, second: Option<Repetition>) -> (usize, usize) {
+    let n = |r: Option<Repetition>| match r {
+        Some(Repetition::FromstartSeveral) | Some(Repetition::ContinueSeveral) | Some(Repetition::Manyrandom) => 2,
+        Some(_) => 1,
+        None => 0,
+    };
+    let total = 1 + n(first) + n(second);
+    (total, total - 1)
+}
+
+/// Motions that end where they began (whole circles, oscillations) need no return stroke.
+fn returns_to_start(m: &Motion) -> bool {
+    match &m.kind {
+        MotionKind::Circular(c) => c.end.is_none() || c.end == c.start,
+        MotionKind::Wrist { .. } | MotionKind::Fingerplay { .. } | MotionKind::NoMotion => true,
+        MotionKind::Par(ms) | MotionKind::Seq(ms) => ms.iter().all(returns_to_start),
+        MotionKind::Split { dominant, .. } => returns_to_start(dominant),
+        _ => false,
+    }
+}
+
+/// The compass vector of an 8-direction code, in the out-pointing frame (u = +Y, l = +X).
+fn palm_code(d: Direction8) -> Vec3 {
+    orientation::direction(d.code()).unwrap_or(Vec3::Y)
+}
+
+/// Clock angle of an 8-direction position, counter-clockwise from up, seen from the front.
+fn clock_angle(d: Direction8) -> f32 {
+    let v = palm_code(d);
+    v.x.atan2(v.y).rem_euclid(TAU) + if v == Vec3::ZERO { PI } else { 0.0 }
+}
+
+/// `v` made orthogonal to `axis` (or some perpendicular when parallel).
+fn perpendicular(axis: Vec3, v: Vec3) -> Vec3 {
+    let p = v - axis * v.dot(axis);
+    if p.length() > 1e-4 {
+        return p.normalize();
+    }
+    let alt = if axis.y.abs() < 0.9 { Vec3::Y } else { Vec3::Z };
+    (alt - axis * alt.dot(axis)).normalize_or_zero()
+}

@@ -1,0 +1,455 @@
+//! Sequencing: the rest posture (config's wait gesture) at the start, each sign's initial
+//! posture reached by a lax transition, its motions, the next sign from where the last one
+//! ended, and the clip's tracks sampled from the hands' timelines through arm IK.
+
+use glam::{Quat, Vec3};
+use signcast_clip::{BoneTrack, Clip, Curve, SignSpan};
+use signcast_sigml::document::{
+    BodyContact, BodyLocation, BodySite, HandConfig, HandConfigItem, HandContact, Handshape,
+    Location, Manual, Side, SimpleLocation, Sign,
+};
+
+use crate::location::{self, HandPoint, Target};
+use crate::motion::{self, Item, Path, Planner, State, Stroke};
+use crate::posture::{self, HandPose};
+use crate::skeleton::Hand;
+use crate::timing::Profile;
+use crate::{Rig, SynthError};
+
+/// Both hands' timelines.
+#[derive(Debug, Clone, Default)]
+pub struct Timeline {
+    pub hands: [Vec<Item>; 2],
+    pub spans: Vec<SignSpan>,
+    pub duration: f32,
+}
+
+/// The plan of one sign: each hand's items from `start`.
+struct SignPlan {
+    items: [Vec<Item>; 2],
+    end_pose: [HandPose; 2],
+    end_cfg: [HandConfig; 2],
+    end: f32,
+}
+
+/// Appends `sign` to the timeline, starting from the hands' current poses.
+pub fn plan_sign(
+    rig: &Rig,
+    sign: &Sign,
+    start: f32,
+    poses: &[HandPose; 2],
+) -> Result<(Vec<Item>, Vec<Item>, [HandPose; 2], f32), SynthError> {
+    let Some(manual) = sign.manual.as_ref() else {
+        // Non-manual only: the hands hold still for one standard move.
+        let end = start + rig.timing.move_time();
+        return Ok((Vec::new(), Vec::new(), poses.clone(), end));
+    };
+    let mut t = start;
+    let mut poses = poses.clone();
+    let mut out: [Vec<Item>; 2] = [Vec::new(), Vec::new()];
+    let parts: Vec<&Manual> = if manual.compound.is_empty() {
+        vec![manual]
+    } else {
+        manual.compound.iter().collect()
+    };
+    for m in parts {
+        let plan = plan_manual(rig, m, t, &poses)?;
+        let [a, b] = plan.items;
+        out[0].extend(a);
+        out[1].extend(b);
+        poses = plan.end_pose;
+        let _ = plan.end_cfg;
+        t = plan.end;
+    }
+    let [a, b] = out;
+    Ok((a, b, poses, t))
+}
+
+fn split_orients(items: &[HandConfigItem]) -> bool {
+    items.iter().any(|i| match i {
+        HandConfigItem::Split { nondominant, .. } => nondominant.extfidir.is_some() || nondominant.palmor.is_some(),
+        HandConfigItem::Both(_) => false,
+    })
+}
+
+fn plan_manual(rig: &Rig, m: &Manual, start: f32, prev: &[HandPose; 2]) -> Result<SignPlan, SynthError> {
+    let both = m.hands.both_hands;
+    let has_split_cfg = posture::has_split(&m.hand_configs);
+    let two_handed_loc = matches!(
+        m.location,
+        Some(Location::Split { .. }) | Some(Location::Constellation(_)) | Some(Location::Hand(_))
+    );
+    let nd_active = both || has_split_cfg || two_handed_loc || motions_split(&m.motions);
+    let mirror_nd = both && m.hands.lr_symm && !split_orients(&m.hand_configs);
+
+    // Configurations.
+    let mut cfg = [HandConfig::default(), HandConfig::default()];
+    posture::apply_items(&mut cfg[0], &m.hand_configs, Hand::Dominant);
+    if nd_active {
+        posture::apply_items(&mut cfg[1], &m.hand_configs, Hand::Nondominant);
+        if cfg[1].handshape.is_none() && !both {
+            // A passive hand with no shape of its own: a flat hand.
+            cfg[1].handshape = Some(Handshape::Flat);
+        }
+        if cfg[1].extfidir.is_none() && !both {
+            cfg[1].extfidir = Some(signcast_sigml::document::Direction::Out);
+            cfg[1].palmor = Some(signcast_sigml::document::Direction8::Right);
+        }
+    }
+    let literal = [false, !mirror_nd];
+    let mirror = [false, mirror_nd];
+    let rot = [
+        posture::hand_rotation(&rig.sk, Hand::Dominant, &cfg[0], false),
+        posture::hand_rotation(&rig.sk, Hand::Nondominant, &cfg[1], mirror[1]),
+    ];
+    let fingers = [
+        posture::finger_rotations(&rig.shaper, Hand::Dominant, &cfg[0]),
+        posture::finger_rotations(&rig.shaper, Hand::Nondominant, &cfg[1]),
+    ];
+    let planner = |hand: Hand| Planner {
+        sk: &rig.sk,
+        rest: &rig.rest,
+        space: &rig.space,
+        timing: &rig.timing,
+        geometry: &rig.geometry,
+        shaper: &rig.shaper,
+        hand,
+        mirror: mirror[hand.index()],
+        literal_split: literal[hand.index()],
+    };
+    let pd = planner(Hand::Dominant);
+    let pn = planner(Hand::Nondominant);
+
+    // Initial wrist positions.
+    let neutral = BodyLocation {
+        location: Some(BodySite::Chest),
+        ..BodyLocation::default()
+    };
+    let body_point = |b: &BodyLocation, hand: Hand, mirror_x: bool| -> Target {
+        let mut t = location::body_target(&rig.sk, &rig.rest, &rig.space, b);
+        if let Some(hs) = &b.hand_site {
+            t.hand_point = HandPoint::Sites(location::hand_sites(hs));
+        }
+        if mirror_x || hand == Hand::Nondominant && false {
+            t.point.x = -t.point.x;
+        }
+        t
+    };
+    let pose_at = |p: &Planner<'_>, t: &Target, h: usize| HandPose {
+        wrist: p.wrist_for(t, rot[h], &fingers[h], &cfg[h]),
+        rot: rot[h],
+        fingers: fingers[h].clone(),
+    };
+    let mut init: [HandPose; 2] = [rig.wait[0].clone(), rig.wait[1].clone()];
+    match &m.location {
+        None | Some(Location::Named(_)) => {
+            let t = body_point(&neutral, Hand::Dominant, false);
+            init[0] = pose_at(&pd, &t, 0);
+            if nd_active {
+                let mut tn = body_point(&neutral, Hand::Nondominant, true);
+                if !both {
+                    tn.point.x += rig.space.horiz * 0.0;
+                }
+                init[1] = pose_at(&pn, &tn, 1);
+                if two_handed_loc || both {
+                    // Two hands at the same neutral point would collide: keep them apart.
+                    let sep = rig.space.horiz * 0.5;
+                    init[0].wrist.x -= sep;
+                    init[1].wrist.x += sep;
+                }
+            }
+        }
+        Some(Location::BodyArm(b)) => {
+            let t = body_point(b, Hand::Dominant, false);
+            init[0] = pose_at(&pd, &t, 0);
+            if nd_active {
+                let tn = body_point(b, Hand::Nondominant, true);
+                init[1] = pose_at(&pn, &tn, 1);
+            }
+        }
+        Some(Location::Split {
+            dominant,
+            nondominant,
+        }) => {
+            if let SimpleLocation::BodyArm(b) = dominant {
+                init[0] = pose_at(&pd, &body_point(b, Hand::Dominant, false), 0);
+            } else {
+                init[0] = pose_at(&pd, &body_point(&neutral, Hand::Dominant, false), 0);
+            }
+            if let SimpleLocation::BodyArm(b) = nondominant {
+                init[1] = pose_at(&pn, &body_point(b, Hand::Nondominant, mirror_nd), 1);
+            } else {
+                init[1] = pose_at(&pn, &body_point(&neutral, Hand::Nondominant, true), 1);
+            }
+        }
+        Some(Location::Hand(hl)) => {
+            // The passive hand in front of the chest, the active hand on its site.
+            let tn = body_point(&neutral, Hand::Nondominant, true);
+            init[1] = pose_at(&pn, &Target { point: tn.point, hand_point: HandPoint::Palm }, 1);
+            let site_names = location::for_hand(&location::hand_sites(hl), Hand::Nondominant);
+            let p = hand_site_world(&pn, &init[1], &site_names, &cfg[1]);
+            let hp = hl
+                .hand_site
+                .as_ref()
+                .map_or(HandPoint::Default, |h| HandPoint::Sites(location::hand_sites(h)));
+            init[0] = pose_at(&pd, &Target { point: p, hand_point: hp }, 0);
+        }
+        Some(Location::Constellation(c)) => {
+            let base = c.location.clone().unwrap_or(neutral.clone());
+            let centre = body_point(&base, Hand::Dominant, false).point;
+            let (dsite, nsite) = match &c.sites {
+                Some((a, b)) => (location::hand_sites(a), location::hand_sites(b)),
+                None => (vec!["H-xP".to_string()], vec!["H-xP".to_string()]),
+            };
+            let gap = match c.contact {
+                Some(HandContact::Close) => 0.04,
+                _ => 0.0,
+            };
+            let symmetric = both && !has_split_cfg;
+            if symmetric {
+                let d_local = pd.hand_point_local(&HandPoint::Sites(dsite.clone()), &fingers[0], &cfg[0]);
+                let n_local = pn.hand_point_local(&HandPoint::Sites(nsite.clone()), &fingers[1], &cfg[1]);
+                let dp = centre + Vec3::new(-gap * 0.5, 0.0, 0.0);
+                let np = centre + Vec3::new(gap * 0.5, 0.0, 0.0);
+                init[0] = HandPose { wrist: dp - rot[0] * d_local, rot: rot[0], fingers: fingers[0].clone() };
+                init[1] = HandPose { wrist: np - rot[1] * n_local, rot: rot[1], fingers: fingers[1].clone() };
+            } else {
+                init[1] = pose_at(&pn, &Target { point: centre, hand_point: HandPoint::Palm }, 1);
+                let nnames = location::for_hand(&nsite, Hand::Nondominant);
+                let p = hand_site_world(&pn, &init[1], &nnames, &cfg[1]) + Vec3::new(-gap, 0.0, 0.0);
+                init[0] = pose_at(&pd, &Target { point: p, hand_point: HandPoint::Sites(dsite) }, 0);
+            }
+        }
+    }
+
+    // Transition into the initial posture, then the motions.
+    let has_motion = !m.motions.is_empty();
+    let trans = if has_motion { rig.timing.transition() } else { rig.timing.move_time() };
+    let t_motion = start + trans;
+    let mut items: [Vec<Item>; 2] = [Vec::new(), Vec::new()];
+    let mut states: [State; 2] = [
+        State { pose: init[0].clone(), cfg: cfg[0].clone() },
+        State { pose: init[1].clone(), cfg: cfg[1].clone() },
+    ];
+    let mut ends = [t_motion, t_motion];
+    for (h, p) in [(0usize, &pd), (1usize, &pn)] {
+        let target = if h == 1 && !nd_active { rig.wait[1].clone() } else { init[h].clone() };
+        states[h].pose = target.clone();
+        items[h].push(Item::Stroke(Stroke {
+            t0: start,
+            t1: t_motion,
+            from: prev[h].clone(),
+            to: target,
+            path: Path::Line,
+            profile: Profile::Lax,
+        }));
+        if h == 1 && !nd_active {
+            continue;
+        }
+        let mut t = t_motion;
+        for mo in &m.motions {
+            p.plan(mo, &mut states[h], &mut t, &mut items[h]);
+        }
+        ends[h] = t;
+    }
+    let mut end = ends[0].max(ends[1]);
+    if !nd_active {
+        end = ends[0];
+    }
+    // The shorter hand holds until the sign ends.
+    for h in 0..2 {
+        let last = motion::end_pose(&items[h], &prev[h]);
+        let last_t = items[h].last().map_or(start, Item::end);
+        if last_t < end - 1e-4 {
+            items[h].push(Item::Stroke(Stroke {
+                t0: last_t,
+                t1: end,
+                from: last.clone(),
+                to: last,
+                path: Path::Line,
+                profile: Profile::Linear,
+            }));
+        }
+    }
+    let end_pose = [motion::end_pose(&items[0], &prev[0]), motion::end_pose(&items[1], &prev[1])];
+    Ok(SignPlan {
+        items,
+        end_pose,
+        end_cfg: [states[0].cfg.clone(), states[1].cfg.clone()],
+        end,
+    })
+}
+
+fn motions_split(ms: &[signcast_sigml::document::Motion]) -> bool {
+    use signcast_sigml::document::MotionKind as K;
+    ms.iter().any(|m| match &m.kind {
+        K::Split { .. } => true,
+        K::Par(v) | K::Seq(v) => motions_split(v),
+        K::Repeat { motion, .. } | K::Target { motion, .. } => motions_split(std::slice::from_ref(motion)),
+        _ => false,
+    })
+}
+
+fn hand_site_world(p: &Planner<'_>, pose: &HandPose, names: &[String], cfg: &HandConfig) -> Vec3 {
+    // `names` already carry the side letter; hand_point_local fills in `x` only.
+    let local = p.hand_point_local(&HandPoint::Sites(names.to_vec()), &pose.fingers, cfg);
+    pose.wrist + pose.rot * local
+}
+
+/// The rest posture from config's `<waitgesture>`: its hand configuration and location read
+/// leniently (it uses finer directions than SiGML allows, e.g. `extfidir="ddool"`).
+pub fn wait_posture(rig_parts: &crate::RigParts<'_>, wait: Option<&signcast_avatar::xml::Element>) -> [HandPose; 2] {
+    let sk = rig_parts.sk;
+    let mut handshape: Option<Handshape> = None;
+    let mut ext = "ddool".to_string();
+    let mut palm = "dlll".to_string();
+    let mut loc = BodyLocation {
+        location: Some(BodySite::Belowstomach),
+        side: Some(Side::RightAt),
+        second_location: Some(BodySite::Stomach),
+        second_side: Some(Side::RightBeside),
+        contact: Some(BodyContact::Close),
+        ..BodyLocation::default()
+    };
+    if let Some(w) = wait {
+        let mut stack = vec![w];
+        while let Some(e) = stack.pop() {
+            match e.name.as_str() {
+                "handconfig" => {
+                    if let Some(h) = e.attr("handshape").and_then(Handshape::from_code) {
+                        handshape = Some(h);
+                    }
+                    if let Some(x) = e.attr("extfidir") {
+                        ext = x.to_string();
+                    }
+                    if let Some(x) = e.attr("palmor") {
+                        palm = x.to_string();
+                    }
+                }
+                "location_bodyarm" => {
+                    let site = |a: &str| e.attr(a).and_then(BodySite::from_code);
+                    let side = |a: &str| e.attr(a).and_then(Side::from_code);
+                    loc.location = site("location").or(loc.location);
+                    loc.side = side("side");
+                    loc.second_location = site("second_location");
+                    loc.second_side = side("second_side");
+                    loc.contact = e.attr("contact").and_then(BodyContact::from_code);
+                }
+                _ => {}
+            }
+            stack.extend(e.children.iter().rev());
+        }
+    }
+    let cfg = HandConfig {
+        handshape,
+        ..HandConfig::default()
+    };
+    let finger = crate::orientation::direction(&ext).unwrap_or(Vec3::NEG_Y);
+    let palm_code = crate::orientation::direction(&palm).unwrap_or(Vec3::X);
+    let palm_dir = crate::orientation::palm_direction(finger, palm_code);
+    let target = location::body_target(sk, rig_parts.rest, rig_parts.space, &loc);
+    let mut out: Vec<HandPose> = Vec::new();
+    for hand in [Hand::Dominant, Hand::Nondominant] {
+        let (f, p, mut point) = (finger, palm_dir, target.point);
+        let (f, p) = if hand == Hand::Nondominant {
+            point.x = -point.x;
+            (crate::orientation::mirror(f), crate::orientation::mirror(p))
+        } else {
+            (f, p)
+        };
+        let rot: Quat = crate::orientation::hand_rotation(f, p, sk.arms[hand.index()].palm_local);
+        let fingers = rig_parts.shaper.rest(hand);
+        let planner = Planner {
+            sk,
+            rest: rig_parts.rest,
+            space: rig_parts.space,
+            timing: rig_parts.timing,
+            geometry: rig_parts.geometry,
+            shaper: rig_parts.shaper,
+            hand,
+            mirror: false,
+            literal_split: true,
+        };
+        let wrist = planner.wrist_for(&Target { point, hand_point: HandPoint::Palm }, rot, &fingers, &cfg);
+        out.push(HandPose { wrist, rot, fingers });
+    }
+    let second = out.pop().unwrap_or_else(|| HandPose { wrist: Vec3::ZERO, rot: Quat::IDENTITY, fingers: Vec::new() });
+    let first = out.pop().unwrap_or_else(|| second.clone());
+    [first, second]
+}
+
+/// Internal key rate of the sampled arm tracks (keys per second).
+const KEY_RATE: f32 = 50.0;
+
+/// Samples both hands' timelines through IK into a clip of every skeleton bone.
+pub fn build_clip(rig: &Rig, tl: &Timeline) -> Clip {
+    let sk = &rig.sk;
+    let n = sk.names.len();
+    let dur = tl.duration.max(0.0);
+    let steps = ((dur * KEY_RATE).ceil() as usize).max(1);
+    let mut times: Vec<f32> = (0..=steps).map(|i| (i as f32 / KEY_RATE).min(dur)).collect();
+    times.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
+    let mut keys: Vec<Vec<Quat>> = vec![Vec::with_capacity(times.len()); n];
+    let mut local = sk.bind.clone();
+    for &t in &times {
+        for hand in [Hand::Dominant, Hand::Nondominant] {
+            let h = hand.index();
+            let pose = motion::eval_items(&tl.hands[h], t, &rig.wait[h]);
+            let arm = &sk.arms[h];
+            let ap = crate::ik::solve(sk, &rig.rest, hand, pose.wrist, pose.rot);
+            local[arm.upper] = ap.upper;
+            local[arm.lower] = ap.lower;
+            local[arm.wrist] = ap.wrist;
+            for (&j, &q) in arm.fingers.iter().zip(&pose.fingers) {
+                local[j] = q;
+            }
+        }
+        for (k, q) in keys.iter_mut().zip(&local) {
+            k.push(*q);
+        }
+    }
+    let bones = (0..n)
+        .map(|j| {
+            let vals = std::mem::take(&mut keys[j]);
+            BoneTrack {
+                bone: sk.names[j].clone(),
+                rest_translation: sk.offsets[j],
+                rotation: compress(&times, vals, sk.bind[j]),
+            }
+        })
+        .collect();
+    Clip {
+        bones,
+        morphs: Vec::new(),
+        signs: tl.spans.clone(),
+        duration: dur,
+    }
+}
+
+/// A curve through the keys, constant when nothing moves, with keys dropped where their
+/// neighbours interpolate them closely (sampling stays cheap).
+fn compress(times: &[f32], vals: Vec<Quat>, fallback: Quat) -> Curve<Quat> {
+    let Some(&first) = vals.first() else {
+        return Curve::constant(fallback);
+    };
+    if vals.iter().all(|q| q.dot(first).abs() > 1.0 - 1e-9) {
+        return Curve::constant(first);
+    }
+    let mut kt = vec![times[0]];
+    let mut kv = vec![vals[0]];
+    for i in 1..vals.len() {
+        let last = i + 1 == vals.len();
+        if !last {
+            let (t0, q0) = (*kt.last().unwrap_or(&times[0]), *kv.last().unwrap_or(&vals[0]));
+            let s = (times[i] - t0) / (times[i + 1] - t0);
+            let b = if q0.dot(vals[i + 1]) < 0.0 { -vals[i + 1] } else { vals[i + 1] };
+            let guess = q0.lerp(b, s).normalize();
+            if guess.angle_between(vals[i]) < 2e-4 {
+                continue;
+            }
+        }
+        kt.push(times[i]);
+        kv.push(vals[i]);
+    }
+    Curve::new(kt, kv).unwrap_or_else(|_| Curve::constant(first))
+}

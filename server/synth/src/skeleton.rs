@@ -1,0 +1,245 @@
+//! The avatar's skeleton as synthesis sees it: joints in metres with their bind rotations,
+//! the named sites, and the two arms (clavicle to fingertips) that synthesis drives.
+
+use std::collections::HashMap;
+
+use glam::{Quat, Vec3};
+use signcast_avatar::asd::Asd;
+
+use crate::SynthError;
+
+/// Which hand: the right hand is the dominant one (DESIGN.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Hand {
+    Dominant,
+    Nondominant,
+}
+
+impl Hand {
+    /// 0 for the dominant (right) hand, 1 for the other.
+    pub fn index(self) -> usize {
+        match self {
+            Hand::Dominant => 0,
+            Hand::Nondominant => 1,
+        }
+    }
+
+    /// The letter of this hand's side in joint and site names.
+    pub fn letter(self) -> char {
+        match self {
+            Hand::Dominant => 'R',
+            Hand::Nondominant => 'L',
+        }
+    }
+
+    /// +1 towards this hand's own side along world X (the right is −X).
+    pub fn outward(self) -> f32 {
+        match self {
+            Hand::Dominant => -1.0,
+            Hand::Nondominant => 1.0,
+        }
+    }
+}
+
+/// One arm's joints and the geometry IK needs.
+#[derive(Debug, Clone)]
+pub struct Arm {
+    pub clavicle: usize,
+    pub upper: usize,
+    pub lower: usize,
+    pub wrist: usize,
+    /// Upper-arm length (shoulder to elbow joint), metres.
+    pub upper_len: f32,
+    /// Forearm length (elbow to wrist joint), metres.
+    pub fore_len: f32,
+    /// The elbow's hinge axis in the upper arm's frame and in the forearm's frame (from the
+    /// bind pose, where the elbow is bent).
+    pub hinge_upper: Vec3,
+    pub hinge_lower: Vec3,
+    /// Palm normal (back of hand to palm) in the wrist's frame, orthogonal to the bone axis +X.
+    pub palm_local: Vec3,
+    /// The finger joints below the wrist (metacarpals, digits), in skeleton order.
+    pub fingers: Vec<usize>,
+}
+
+/// Skeleton, sites and arms, in metres.
+#[derive(Debug, Clone)]
+pub struct Skeleton {
+    pub names: Vec<String>,
+    pub parents: Vec<Option<usize>>,
+    /// Constant local offsets (metres, CAS `trans`).
+    pub offsets: Vec<Vec3>,
+    /// Bind-pose local rotations.
+    pub bind: Vec<Quat>,
+    sites: HashMap<String, (usize, Vec3)>,
+    index: HashMap<String, usize>,
+    pub arms: [Arm; 2],
+}
+
+/// World rotation and position of every joint.
+#[derive(Debug, Clone, Default)]
+pub struct World {
+    pub rot: Vec<Quat>,
+    pub pos: Vec<Vec3>,
+}
+
+impl Skeleton {
+    /// Builds the synthesis skeleton from an avatar's `asd.xml`.
+    pub fn from_asd(asd: &Asd) -> Result<Skeleton, SynthError> {
+        let s = asd.scale;
+        let names: Vec<String> = asd.joints.iter().map(|j| j.name.clone()).collect();
+        let parents: Vec<Option<usize>> = asd.joints.iter().map(|j| j.parent).collect();
+        let offsets: Vec<Vec3> = asd.joints.iter().map(|j| j.position * s).collect();
+        let bind: Vec<Quat> = asd.joints.iter().map(|j| j.rotation.normalize()).collect();
+        let index: HashMap<String, usize> =
+            names.iter().enumerate().map(|(i, n)| (n.clone(), i)).collect();
+        let sites: HashMap<String, (usize, Vec3)> = asd
+            .sites
+            .iter()
+            .map(|x| (x.name.clone(), (x.joint, x.position * s)))
+            .collect();
+        let mut sk = Skeleton {
+            names,
+            parents,
+            offsets,
+            bind,
+            sites,
+            index,
+            arms: [placeholder_arm(), placeholder_arm()],
+        };
+        let world = sk.world(&sk.bind);
+        for hand in [Hand::Dominant, Hand::Nondominant] {
+            sk.arms[hand.index()] = sk.build_arm(hand, &world)?;
+        }
+        Ok(sk)
+    }
+
+    fn build_arm(&self, hand: Hand, world: &World) -> Result<Arm, SynthError> {
+        let c = hand.letter();
+        let joint = |code: &str| {
+            let name = format!("{c}{code}");
+            self.joint(&name)
+                .ok_or_else(|| SynthError::Avatar(format!("no joint {name} in the skeleton")))
+        };
+        let (clavicle, upper, lower, wrist) = (joint("CLR")?, joint("UPA")?, joint("LRA")?, joint("WRI")?);
+        let upper_len = self.offsets[lower].length();
+        let fore_len = self.offsets[wrist].length();
+        if upper_len < 1e-4 || fore_len < 1e-4 {
+            return Err(SynthError::Avatar(format!("{c} arm has zero-length bones")));
+        }
+        // Hinge: normal of the plane of upper arm and forearm in the bind pose.
+        let u_dir = (world.pos[lower] - world.pos[upper]).normalize_or_zero();
+        let f_dir = (world.pos[wrist] - world.pos[lower]).normalize_or_zero();
+        let mut hinge = u_dir.cross(f_dir);
+        if hinge.length() < 1e-3 {
+            // Straight bind pose: bend forwards about the horizontal axis across the body.
+            hinge = u_dir.cross(Vec3::Z);
+        }
+        let hinge = hinge.normalize_or_zero();
+        let hinge_upper = world.rot[upper].inverse() * hinge;
+        let hinge_lower = world.rot[lower].inverse() * hinge;
+        let palm_site = format!("H-{c}P");
+        let back_site = format!("H-{c}D");
+        let palm_local = match (self.sites.get(&palm_site), self.sites.get(&back_site)) {
+            (Some(&(pj, pp)), Some(&(bj, bp))) if pj == wrist && bj == wrist => {
+                let n = pp - bp;
+                Vec3::new(0.0, n.y, n.z).normalize_or_zero()
+            }
+            _ => Vec3::NEG_Y,
+        };
+        let palm_local = if palm_local == Vec3::ZERO { Vec3::NEG_Y } else { palm_local };
+        let fingers = (0..self.names.len())
+            .filter(|&j| j != wrist && self.is_below(j, wrist))
+            .collect();
+        Ok(Arm {
+            clavicle,
+            upper,
+            lower,
+            wrist,
+            upper_len,
+            fore_len,
+            hinge_upper,
+            hinge_lower,
+            palm_local,
+            fingers,
+        })
+    }
+
+    /// Index of a joint by name.
+    pub fn joint(&self, name: &str) -> Option<usize> {
+        self.index.get(name).copied()
+    }
+
+    /// A site's owner joint and its offset in that joint's frame (metres).
+    pub fn site(&self, name: &str) -> Option<(usize, Vec3)> {
+        self.sites.get(name).copied()
+    }
+
+    /// True when `j` lies below `ancestor` in the joint tree.
+    pub fn is_below(&self, mut j: usize, ancestor: usize) -> bool {
+        while let Some(p) = self.parents.get(j).copied().flatten() {
+            if p == ancestor {
+                return true;
+            }
+            j = p;
+        }
+        false
+    }
+
+    /// World transforms for the given local rotations (one per joint).
+    pub fn world(&self, local: &[Quat]) -> World {
+        let n = self.names.len();
+        let mut w = World {
+            rot: Vec::with_capacity(n),
+            pos: Vec::with_capacity(n),
+        };
+        for i in 0..n {
+            let q = local.get(i).copied().unwrap_or(self.bind[i]);
+            match self.parents[i].filter(|&p| p < i) {
+                Some(p) => {
+                    let (pr, pp) = (w.rot[p], w.pos[p]);
+                    w.rot.push(pr * q);
+                    w.pos.push(pp + pr * self.offsets[i]);
+                }
+                None => {
+                    w.rot.push(q);
+                    w.pos.push(self.offsets[i]);
+                }
+            }
+        }
+        w
+    }
+
+    /// World position of a site in a posed world.
+    pub fn site_world(&self, world: &World, name: &str) -> Option<Vec3> {
+        let (j, off) = self.site(name)?;
+        Some(world.pos[j] + world.rot[j] * off)
+    }
+
+    /// A site's position in the frame of `frame_joint` (an ancestor of its owner), with the
+    /// joints in between posed by `local`.
+    pub fn site_in_frame(&self, local: &[Quat], frame_joint: usize, name: &str) -> Option<Vec3> {
+        let (mut j, mut p) = self.site(name)?;
+        while j != frame_joint {
+            let q = local.get(j).copied().unwrap_or(self.bind[j]);
+            p = self.offsets[j] + q * p;
+            j = self.parents[j]?;
+        }
+        Some(p)
+    }
+}
+
+fn placeholder_arm() -> Arm {
+    Arm {
+        clavicle: 0,
+        upper: 0,
+        lower: 0,
+        wrist: 0,
+        upper_len: 1.0,
+        fore_len: 1.0,
+        hinge_upper: Vec3::Z,
+        hinge_lower: Vec3::Z,
+        palm_local: Vec3::NEG_Y,
+        fingers: Vec::new(),
+    }
+}

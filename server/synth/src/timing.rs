@@ -1,0 +1,169 @@
+//! Timing: how long each part of a sign takes (config's `gesturetiming` × `mannertimes`, the
+//! size tables of `gesturegeometry`) and how a move progresses within its time (the shapes of
+//! config's `trajectories`, tabulated from Animgen's output).
+
+use signcast_sigml::document::{Manner, MotionAttrs, Size};
+
+/// Timing constants, seconds or factors of `STD_MOVE`; COMMON's values by default.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Timing {
+    pub std_move: f32,
+    pub lax: f32,
+    pub targetted: f32,
+    pub fast: f32,
+    pub slow: f32,
+    pub tense: f32,
+    pub rest: f32,
+    pub halt: f32,
+    pub small_curve: f32,
+    pub medium_curve: f32,
+    pub big_curve: f32,
+    pub circle: f32,
+    pub zigzag: f32,
+    /// Return stroke of a from-start repetition, as a fraction of the repeated move
+    /// (`repetitions/@timeratio_laxreturn`).
+    pub lax_return: f32,
+}
+
+impl Default for Timing {
+    fn default() -> Self {
+        Self {
+            std_move: 0.27,
+            lax: 1.2,
+            targetted: 1.0,
+            fast: 0.45,
+            slow: 2.2,
+            tense: 2.3,
+            rest: 2.0,
+            halt: 1.05,
+            small_curve: 1.05,
+            medium_curve: 1.1,
+            big_curve: 1.2,
+            circle: 1.5,
+            zigzag: 3.5,
+            lax_return: 0.55,
+        }
+    }
+}
+
+impl Timing {
+    /// The transition from the previous posture into a sign's first posture.
+    pub fn transition(&self) -> f32 {
+        self.lax * self.std_move
+    }
+
+    /// One ordinary targetted move.
+    pub fn move_time(&self) -> f32 {
+        self.targetted * self.std_move
+    }
+
+    /// The product of the manner factors a motion asks for.
+    pub fn manner(&self, a: &MotionAttrs) -> f32 {
+        let mut f = 1.0;
+        for (m, k) in [
+            (Manner::Fast, self.fast),
+            (Manner::Slow, self.slow),
+            (Manner::Tense, self.tense),
+            (Manner::Rest, self.rest),
+            (Manner::Halt, self.halt),
+        ] {
+            if a.has_manner(m) {
+                f *= k;
+            }
+        }
+        // Explicit timing attributes (sigml.md §2.2): duration × timescale / speed.
+        f *= a.timing.timescale_or_default();
+        let speed = a.timing.speed_or_default();
+        if speed.is_finite() && speed > 0.01 {
+            f /= speed;
+        }
+        f
+    }
+
+    /// Duration factor of an arc of the given size.
+    pub fn curve(&self, size: Option<Size>) -> f32 {
+        let (factor, table) = match size {
+            Some(Size::Small) => (self.small_curve, 1.0),
+            Some(Size::Big) => (self.big_curve, 1.1),
+            None => (self.medium_curve, 1.05),
+        };
+        factor * table
+    }
+
+    /// Duration of a circle of the given size (`CIRCLE` × `circle_durations`).
+    pub fn circle_time(&self, size: Option<Size>) -> f32 {
+        let table = match size {
+            Some(Size::Small) => 1.2,
+            Some(Size::Big) => 1.6,
+            None => 1.3,
+        };
+        self.circle * table * self.std_move
+    }
+}
+
+/// How a move progresses over its normalised time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Profile {
+    /// Targetted: slow start, late and steep, landing softly (Animgen's damped controller).
+    Targetted,
+    /// Lax: a quick start easing into the target (transitions between postures).
+    Lax,
+    /// Constant speed (inside oscillations and circles).
+    Linear,
+}
+
+/// Progress of a targetted move at tenths of its time, from Animgen's frames.
+const TARGETTED: [f32; 11] = [0.0, 0.022, 0.07, 0.14, 0.225, 0.35, 0.51, 0.73, 0.9, 0.985, 1.0];
+/// Progress of a lax transition at tenths of its time.
+const LAX: [f32; 11] = [0.0, 0.11, 0.28, 0.45, 0.62, 0.745, 0.835, 0.9, 0.945, 0.98, 1.0];
+
+impl Profile {
+    /// Fraction of the way at normalised time `u` (0..=1).
+    pub fn at(self, u: f32) -> f32 {
+        let u = if u.is_finite() { u.clamp(0.0, 1.0) } else { 0.0 };
+        let table = match self {
+            Profile::Linear => return u,
+            Profile::Targetted => &TARGETTED,
+            Profile::Lax => &LAX,
+        };
+        let x = u * 10.0;
+        let i = (x.floor() as usize).min(9);
+        let f = x - i as f32;
+        table[i] + (table[i + 1] - table[i]) * f
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn profiles_run_from_zero_to_one_monotonically() {
+        for p in [Profile::Targetted, Profile::Lax, Profile::Linear] {
+            assert_eq!(p.at(0.0), 0.0);
+            assert!((p.at(1.0) - 1.0).abs() < 1e-6);
+            let mut last = 0.0;
+            for i in 0..=100 {
+                let v = p.at(i as f32 / 100.0);
+                assert!(v >= last - 1e-6, "{p:?} not monotonic at {i}");
+                last = v;
+            }
+        }
+        // The targetted move is late, the lax one early.
+        assert!(Profile::Targetted.at(0.3) < 0.3);
+        assert!(Profile::Lax.at(0.3) > 0.3);
+    }
+
+    #[test]
+    fn manner_factors_multiply_and_speed_divides() {
+        let t = Timing::default();
+        let mut a = MotionAttrs::default();
+        assert_eq!(t.manner(&a), 1.0);
+        a.fast = true;
+        assert!((t.manner(&a) - 0.45).abs() < 1e-6);
+        a.timing.speed = Some(2.0);
+        assert!((t.manner(&a) - 0.225).abs() < 1e-6);
+        let c = t.circle_time(None);
+        assert!((c - 1.5 * 1.3 * 0.27).abs() < 1e-6);
+    }
+}
