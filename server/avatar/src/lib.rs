@@ -41,6 +41,7 @@ pub mod avatar;
 pub mod avatardef;
 pub mod config;
 pub mod gltf_export;
+pub mod import;
 pub mod nonmanuals;
 pub mod skinning;
 pub mod texture;

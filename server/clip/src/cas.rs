@@ -202,7 +202,7 @@ fn push_fixed5(s: &mut String, v: f32) {
         return;
     }
     let mut digits = 5;
-    while frac % 10 == 0 {
+    while frac.is_multiple_of(10) {
         frac /= 10;
         digits -= 1;
     }
@@ -319,7 +319,9 @@ mod tests {
         let first = &signs[0].frames[0];
         assert_eq!(first.morphs.len(), 2, "first frame lists every morph");
         assert_eq!(first.morphs[1].id4cc, "jawd", "names are cut to 4 characters");
-        assert_eq!(first.bones[0].rot, [0.0, 0.0, 0.70711, 0.70711]);
+        // 90° about Z, rounded to 5 decimals as Animgen writes it.
+        let half = (std::f64::consts::FRAC_1_SQRT_2 * 1e5).round() / 1e5;
+        assert_eq!(first.bones[0].rot, [0.0, 0.0, half, half]);
         assert_eq!(first.bones[1].trans, [0.15113, 0.0, 0.0]);
         assert!(signs[0].frames[1].morphs.is_empty(), "zero morphs are left out later");
         let late = &signs[1].frames[5];

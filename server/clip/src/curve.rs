@@ -61,7 +61,7 @@ impl<T: Interpolate> Curve<T> {
             });
         }
         for (i, w) in times.windows(2).enumerate() {
-            if !(w[0] < w[1]) {
+            if w[0].partial_cmp(&w[1]) != Some(std::cmp::Ordering::Less) {
                 return Err(ClipError::KeyOrder { index: i + 1 });
             }
         }

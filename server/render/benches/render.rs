@@ -67,6 +67,18 @@ fn signing_like(model: &RenderModel, seconds: f32) -> Clip {
     }
 }
 
+/// CPU seconds used by this process so far, all threads (lavapipe rasterises on its own
+/// threads), from /proc; `None` elsewhere. Clock ticks are 100 Hz on Linux.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let rest = stat.rsplit_once(')')?.1;
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    // After the command: state is field 3, utime 14 and stime 15 (1-based in proc(5)).
+    let utime: f64 = fields.get(11)?.parse().ok()?;
+    let stime: f64 = fields.get(12)?.parse().ok()?;
+    Some((utime + stime) / 100.0)
+}
+
 fn main() {
     let Some(path) = avatar() else {
         println!("default avatar glb not found (set SIGNCAST_DEFAULT_AVATAR): no benchmark");
@@ -92,8 +104,8 @@ fn main() {
         model.morph_names().len()
     );
     println!(
-        "{:>10} {:>5} {:>7} {:>12} {:>12} {:>10} {:>9}",
-        "size", "msaa", "frames", "render fps", "+mp4 fps", "RT factor", "Mbit/s"
+        "{:>10} {:>5} {:>7} {:>11} {:>9} {:>10} {:>13} {:>8}",
+        "size", "msaa", "frames", "render fps", "mp4 fps", "RT factor", "CPU ms/frame", "Mbit/s"
     );
     for (w, h) in [(640u32, 360u32), (1280, 720), (1920, 1080)] {
         for msaa in [1u32, 4] {
@@ -120,22 +132,35 @@ fn main() {
             drop(mem);
 
             let start = Instant::now();
+            let cpu0 = cpu_seconds();
             let mut mp4 = Vec::new();
             renderer
                 .render_clip(&model, &clip, &settings, &mut Mp4Sink::new(&mut mp4))
                 .unwrap();
             let fps = frames as f64 / start.elapsed().as_secs_f64();
+            let cpu_ms = match (cpu0, cpu_seconds()) {
+                (Some(a), Some(b)) => format!("{:.1}", (b - a) * 1000.0 / frames as f64),
+                _ => "-".into(),
+            };
             println!(
-                "{:>10} {:>5} {:>7} {:>12.1} {:>12.1} {:>9.2}× {:>9.2}",
+                "{:>10} {:>5} {:>7} {:>11.1} {:>9.1} {:>9.2}x {:>13} {:>8.2}",
                 format!("{w}x{h}"),
                 msaa,
                 frames,
                 render_fps,
                 fps,
                 fps / 25.0,
+                cpu_ms,
                 mp4.len() as f64 * 8.0 / 1e6 / f64::from(seconds)
             );
         }
     }
-    println!("render fps: into memory (draw + readback); +mp4 fps: with H.264 encoding and muxing");
+    println!(
+        "render fps: into memory (draw + readback); mp4 fps: with H.264 encoding and muxing; \
+         RT factor: mp4 fps / 25; CPU ms/frame: all threads, mp4 run (≈ wall time per frame on \
+         one free core)"
+    );
+    if let Ok(load) = std::fs::read_to_string("/proc/loadavg") {
+        println!("load average during the run: {}", load.trim());
+    }
 }

@@ -84,8 +84,8 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     // A soft highlight (the material is rough cloth and skin) and a faint rim to separate
     // the silhouette from the background.
     let h = normalize(globals.key_dir.xyz + to_eye);
-    let spec = pow(max(dot(n, h), 0.0), 24.0) * 0.06 * step(0.0001, key);
-    let rim = pow(1.0 - max(dot(n, to_eye), 0.0), 4.0) * 0.12;
+    let spec = pow(max(dot(n, h), 0.0), 16.0) * 0.035 * step(0.0001, key);
+    let rim = pow(1.0 - max(dot(n, to_eye), 0.0), 4.0) * 0.08;
     let light = globals.ambient.rgb + globals.key_colour.rgb * key + globals.fill_colour.rgb * fill;
     let colour = base.rgb * light + vec3<f32>(spec + rim);
     return vec4<f32>(colour, 1.0);

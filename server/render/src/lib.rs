@@ -165,3 +165,35 @@ pub fn render_to_file(
     let mut sink = format.file_sink(path)?;
     renderer.render_clip(model, clip, settings, sink.as_mut())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The service moves renderers and models into worker threads.
+    #[test]
+    fn renderer_models_and_sinks_cross_threads() {
+        fn send<T: Send>() {}
+        fn sync<T: Sync>() {}
+        send::<Renderer>();
+        send::<RenderModel>();
+        sync::<RenderModel>();
+        send::<Mp4Sink<Vec<u8>>>();
+        send::<TarPngSink<Vec<u8>>>();
+        send::<ApngSink<Vec<u8>>>();
+        send::<GifSink<Vec<u8>>>();
+        send::<PngDirSink>();
+    }
+
+    #[test]
+    fn formats_follow_the_file_name() {
+        let f = |p: &str| OutputFormat::from_path(Path::new(p));
+        assert_eq!(f("a/b.MP4"), Some(OutputFormat::Mp4));
+        assert_eq!(f("x.gif"), Some(OutputFormat::Gif));
+        assert_eq!(f("x.apng"), Some(OutputFormat::Apng));
+        assert_eq!(f("x.png"), Some(OutputFormat::Apng));
+        assert_eq!(f("x.tar"), Some(OutputFormat::Tar));
+        assert_eq!(f("out/frames"), Some(OutputFormat::PngDir));
+        assert_eq!(f("x.webm"), None);
+    }
+}

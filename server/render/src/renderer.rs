@@ -128,7 +128,6 @@ struct GpuModel {
     morphs: wgpu::Buffer,
     group0: wgpu::BindGroup,
     materials: Vec<(wgpu::BindGroup, bool)>,
-    vertex_count: u32,
 }
 
 /// Render targets for one size and sample count.
@@ -536,7 +535,6 @@ impl Renderer {
             morphs,
             group0,
             materials,
-            vertex_count: model.vertices.len() as u32,
         });
         self.check_errors("uploading the model")
     }
@@ -645,10 +643,7 @@ impl Renderer {
         let pipelines: Vec<usize> = model
             .materials
             .iter()
-            .map(|m| m.double_sided)
-            .collect::<Vec<_>>()
-            .into_iter()
-            .map(|ds| self.pipeline(settings.msaa, ds))
+            .map(|m| self.pipeline(settings.msaa, m.double_sided))
             .collect();
         self.check_errors("building the pipeline")?;
 
@@ -850,7 +845,6 @@ impl Renderer {
         readback.map_async(wgpu::MapMode::Read, .., move |r| {
             let _ = tx.send(r);
         });
-        let _ = gpu.vertex_count;
         Ok((submission, rx))
     }
 
@@ -923,10 +917,10 @@ fn lights(eye: Vec3, target: Vec3) -> Globals {
         view_proj: Mat4::IDENTITY.to_cols_array(),
         eye: eye.extend(1.0).to_array(),
         key_dir: key.extend(0.0).to_array(),
-        key_colour: [0.85, 0.82, 0.78, 0.0],
+        key_colour: [1.0, 0.97, 0.92, 0.0],
         fill_dir: fill.extend(0.0).to_array(),
-        fill_colour: [0.30, 0.33, 0.38, 0.0],
-        ambient: [0.22, 0.22, 0.24, 0.0],
+        fill_colour: [0.36, 0.39, 0.45, 0.0],
+        ambient: [0.26, 0.26, 0.28, 0.0],
         vertex_count: 0,
         active_morphs: 0,
         pad: [0; 2],

@@ -369,3 +369,50 @@ fn failed_renders_leave_no_output() {
     assert!(left.is_empty(), "left behind: {left:?}");
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn morph_weights_move_the_face() {
+    let Some(model) = avatar_or_skip("morph test") else {
+        return;
+    };
+    let Some(mut renderer) = renderer_or_skip("morph test") else {
+        return;
+    };
+    let settings = RenderSettings {
+        camera: Camera::Preset(CameraPreset::Face),
+        ..small(128, 128)
+    };
+    let render = |renderer: &mut signcast_render::Renderer, weight: f32| {
+        let clip = signcast_clip::Clip {
+            morphs: vec![signcast_clip::MorphTrack {
+                morph: "jawOpen".into(),
+                weight: signcast_clip::Curve::constant(weight),
+            }],
+            ..still_clip(0.04)
+        };
+        let mut sink = MemorySink::default();
+        renderer
+            .render_clip(model, &clip, &settings, &mut sink)
+            .unwrap();
+        sink.frames.remove(0)
+    };
+    let closed = render(&mut renderer, 0.0);
+    let open = render(&mut renderer, 1.0);
+    let rows = |f: &[u8], from: usize, to: usize| f[from * 128 * 4..to * 128 * 4].to_vec();
+    // The mouth is in the lower half of the face framing; the brow and hair do not move.
+    let lower = mean_abs_diff(&rows(&closed, 64, 128), &rows(&open, 64, 128));
+    let upper = mean_abs_diff(&rows(&closed, 0, 40), &rows(&open, 0, 40));
+    assert!(
+        lower > 1.0,
+        "jawOpen changed the lower face by only {lower:.3}"
+    );
+    assert!(
+        upper < 0.2,
+        "jawOpen changed the top of the head by {upper:.3}"
+    );
+    assert_eq!(
+        closed,
+        render(&mut renderer, 0.0),
+        "renders are deterministic"
+    );
+}

@@ -22,7 +22,11 @@ fn files(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
 }
 
 /// Run `f` over all inputs repeatedly for at least `min` time; signs per second.
-fn measure(inputs: &[(PathBuf, Vec<u8>)], min: Duration, f: impl Fn(&[u8]) -> usize) -> (f64, usize) {
+fn measure(
+    inputs: &[(PathBuf, Vec<u8>)],
+    min: Duration,
+    f: impl Fn(&[u8]) -> usize,
+) -> (f64, usize) {
     let start = Instant::now();
     let mut rounds = 0usize;
     let mut signs = 0usize;
@@ -43,8 +47,14 @@ fn main() {
     let reference = PathBuf::from(reference);
     let min = Duration::from_secs(2);
     for (label, dir) in [
-        ("hns (parse + convert + typed read)", reference.join("corpus/hns")),
-        ("gsigml (parse + typed read)", reference.join("corpus/gsigml")),
+        (
+            "hns (parse + convert + typed read)",
+            reference.join("corpus/hns"),
+        ),
+        (
+            "gsigml (parse + typed read)",
+            reference.join("corpus/gsigml"),
+        ),
     ] {
         let inputs = files(&dir);
         let bytes: usize = inputs.iter().map(|(_, b)| b.len()).sum();
@@ -98,12 +108,18 @@ fn main() {
         p.document.signs.len(),
         start.elapsed().as_secs_f64() * 1000.0
     );
-    let deep = "<sigml>".to_string() + &"<seq_motion>".repeat(10_000) + &"</seq_motion>".repeat(10_000) + "</sigml>";
+    let deep = "<sigml>".to_string()
+        + &"<seq_motion>".repeat(10_000)
+        + &"</seq_motion>".repeat(10_000)
+        + "</sigml>";
     let start = Instant::now();
     let p = signcast_sigml::parse(deep.as_bytes());
     println!(
         "10,000-deep nesting: error \"{}\" in {:.3} ms",
-        p.diagnostics.first().map(ToString::to_string).unwrap_or_default(),
+        p.diagnostics
+            .first()
+            .map(ToString::to_string)
+            .unwrap_or_default(),
         start.elapsed().as_secs_f64() * 1000.0
     );
 }

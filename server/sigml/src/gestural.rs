@@ -420,14 +420,19 @@ mod tests {
         assert_eq!(h.thumbpos.map(ThumbPos::angles), Some([4, 3]));
         assert_eq!(h.mainbend.map(Bend::joints), Some([0, 4, 4]));
         assert_eq!(h.bend[2], Some(Bend::Code([0, 1, 2])));
-        assert_eq!(h.specialfingers.as_ref().map(Digits::as_slice), Some(&[2, 5][..]));
+        assert_eq!(
+            h.specialfingers.as_ref().map(Digits::as_slice),
+            Some(&[2, 5][..])
+        );
         assert_eq!(h.contactpair, Some(DigitPair(2, 3)));
         assert_eq!(h.contactkind, Some(FingerPart::Nail));
         assert_eq!(h.extfidir, Some(Direction::UpOutLeft));
         assert_eq!(h.palmor, Some(Direction8::DownRight));
         assert!(h.approx_palmor && !h.rel_extfidir && !h.abs_palmor);
         // An explicit `false` means the same as absent, so it is not written back.
-        tree.children[0].children[0].attrs.retain(|(k, _)| k != "rel_extfidir");
+        tree.children[0].children[0]
+            .attrs
+            .retain(|(k, _)| k != "rel_extfidir");
         round_trip(&tree);
     }
 
@@ -439,16 +444,22 @@ mod tests {
             column: 9,
             offset: 120,
         };
-        let e = read_sign(&sign(Element::new("sign_manual").with_child(hc.clone())), 0)
-            .unwrap_err();
+        let e =
+            read_sign(&sign(Element::new("sign_manual").with_child(hc.clone())), 0).unwrap_err();
         assert_eq!(e.pos, hc.pos);
         assert_eq!(e.element, "handconfig");
         let text = e.to_string();
-        assert!(text.starts_with("7:9: <handconfig>: attribute extfidir=\"up\""), "{text}");
+        assert!(
+            text.starts_with("7:9: <handconfig>: attribute extfidir=\"up\""),
+            "{text}"
+        );
         assert!(text.contains("uol"), "lists the valid values: {text}");
 
         for (attrs, want) in [
-            (&[("handshape", "flat"), ("colour", "red")][..], "unknown attribute colour=\"red\""),
+            (
+                &[("handshape", "flat"), ("colour", "red")][..],
+                "unknown attribute colour=\"red\"",
+            ),
             (&[("approx_shape", "yes")][..], "approx_shape=\"yes\""),
             (&[("bend2", "045")][..], "bend2=\"045\""),
             (&[("specialfingers", "22")][..], "specialfingers=\"22\""),
@@ -463,7 +474,10 @@ mod tests {
             0,
         )
         .unwrap_err();
-        assert!(e.message.contains("missing required attribute direction"), "{e}");
+        assert!(
+            e.message.contains("missing required attribute direction"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -494,11 +508,23 @@ mod tests {
                     .with_child(Element::new("handconfig")),
             )
             .with_child(
-                el("location_bodyarm", &[("location", "chest"), ("side", "right_beside")])
-                    .with_child(el("location_hand", &[("location", "tip"), ("digits", "2")])),
+                el(
+                    "location_bodyarm",
+                    &[("location", "chest"), ("side", "right_beside")],
+                )
+                .with_child(el("location_hand", &[("location", "tip"), ("digits", "2")])),
             );
-        let repeated = el("rpt_motion", &[("repetition", "continue_several"), ("repetition_baseshift", "r")])
-            .with_child(el("circularmotion", &[("axis", "o"), ("start", "u"), ("clockplus", "true")]));
+        let repeated = el(
+            "rpt_motion",
+            &[
+                ("repetition", "continue_several"),
+                ("repetition_baseshift", "r"),
+            ],
+        )
+        .with_child(el(
+            "circularmotion",
+            &[("axis", "o"), ("start", "u"), ("clockplus", "true")],
+        ));
         let seq = el("seq_motion", &[("fused", "true")])
             .with_child(target)
             .with_child(repeated)
@@ -511,11 +537,22 @@ mod tests {
         let s = round_trip(&tree);
         let manual = s.manual.unwrap();
         assert!(manual.hands.both_hands && !manual.hands.lr_symm);
-        let [Motion { kind: MotionKind::Seq(parts), attrs }] = manual.motions.as_slice() else {
+        let [
+            Motion {
+                kind: MotionKind::Seq(parts),
+                attrs,
+            },
+        ] = manual.motions.as_slice()
+        else {
             panic!()
         };
         assert!(attrs.fused);
-        let MotionKind::Target { motion, hand_configs, location } = &parts[0].kind else {
+        let MotionKind::Target {
+            motion,
+            hand_configs,
+            location,
+        } = &parts[0].kind
+        else {
             panic!()
         };
         assert!(parts[0].attrs.has_manner(Manner::Fast));
@@ -524,14 +561,23 @@ mod tests {
             &hand_configs[0],
             HandConfigItem::Split { nondominant, .. } if *nondominant == HandConfig::default()
         ));
-        let Some(Location::BodyArm(b)) = location else { panic!() };
+        let Some(Location::BodyArm(b)) = location else {
+            panic!()
+        };
         assert_eq!(b.location, Some(BodySite::Chest));
         assert_eq!(b.hand_site.as_ref().unwrap().location, Some(HandSite::Tip));
-        let MotionKind::Repeat { motion, repetition } = &parts[1].kind else { panic!() };
+        let MotionKind::Repeat { motion, repetition } = &parts[1].kind else {
+            panic!()
+        };
         assert_eq!(repetition.repetition, Some(Repetition::ContinueSeveral));
         assert_eq!(repetition.baseshift, Some(Direction::Right));
-        let MotionKind::Circular(c) = &motion.kind else { panic!() };
-        assert_eq!((c.axis, c.start, c.clockplus), (Direction::Out, Some(Direction8::Up), true));
+        let MotionKind::Circular(c) = &motion.kind else {
+            panic!()
+        };
+        assert_eq!(
+            (c.axis, c.start, c.clockplus),
+            (Direction::Out, Some(Direction8::Up), true)
+        );
     }
 
     #[test]
@@ -554,10 +600,16 @@ mod tests {
         for attr in ["incrdecr", "zigzag_incrdecr"] {
             let tree = sign(Element::new("sign_manual").with_child(el(
                 "directedmotion",
-                &[("direction", "r"), ("zigzag_style", "wavy"), (attr, "decreasing")],
+                &[
+                    ("direction", "r"),
+                    ("zigzag_style", "wavy"),
+                    (attr, "decreasing"),
+                ],
             )));
             let s = round_trip(&tree);
-            let MotionKind::Directed(d) = &s.manual.unwrap().motions[0].kind else { panic!() };
+            let MotionKind::Directed(d) = &s.manual.unwrap().motions[0].kind else {
+                panic!()
+            };
             assert_eq!(d.zigzag.incrdecr, Some(IncrDecr::Decreasing));
             assert_eq!(d.converter_incrdecr, attr == "incrdecr");
         }
@@ -566,24 +618,44 @@ mod tests {
     #[test]
     fn locations_split_and_constellation() {
         let split = Element::new("split_location")
-            .with_child(el("location_hand", &[("location", "palm"), ("contact", "touch")]))
+            .with_child(el(
+                "location_hand",
+                &[("location", "palm"), ("contact", "touch")],
+            ))
             .with_child(el("use_locname", &[("use_locname", "3")]));
         let s = round_trip(&sign(Element::new("sign_manual").with_child(split)));
-        let Some(Location::Split { dominant, nondominant }) = s.manual.unwrap().location else {
+        let Some(Location::Split {
+            dominant,
+            nondominant,
+        }) = s.manual.unwrap().location
+        else {
             panic!()
         };
-        assert!(matches!(dominant, SimpleLocation::Hand(h) if h.contact == Some(HandContact::Touch)));
+        assert!(
+            matches!(dominant, SimpleLocation::Hand(h) if h.contact == Some(HandContact::Touch))
+        );
         assert_eq!(nondominant, SimpleLocation::Named(LocName::L3));
 
         let hc = el("handconstellation", &[("contact", "close")])
-            .with_child(el("location_hand", &[("location", "side"), ("digits", "5")]))
+            .with_child(el(
+                "location_hand",
+                &[("location", "side"), ("digits", "5")],
+            ))
             .with_child(el("location_hand", &[("location", "thumbside")]))
-            .with_child(el("location_bodyarm", &[("location", "chest"), ("contact", "armextended")]));
+            .with_child(el(
+                "location_bodyarm",
+                &[("location", "chest"), ("contact", "armextended")],
+            ));
         let s = round_trip(&sign(Element::new("sign_manual").with_child(hc)));
-        let Some(Location::Constellation(c)) = s.manual.unwrap().location else { panic!() };
+        let Some(Location::Constellation(c)) = s.manual.unwrap().location else {
+            panic!()
+        };
         assert_eq!(c.contact, Some(HandContact::Close));
         let (d, n) = c.sites.unwrap();
-        assert_eq!((d.location, n.location), (Some(HandSite::Side), Some(HandSite::Thumbside)));
+        assert_eq!(
+            (d.location, n.location),
+            (Some(HandSite::Side), Some(HandSite::Thumbside))
+        );
         assert_eq!(c.location.unwrap().contact, Some(BodyContact::Armextended));
     }
 
@@ -595,7 +667,10 @@ mod tests {
                     .with_child(
                         Element::new("head_par")
                             .with_child(el("head_movement", &[("movement", "NO")]))
-                            .with_child(el("head_movement", &[("movement", "SH_shaking_left_and_right")])),
+                            .with_child(el(
+                                "head_movement",
+                                &[("movement", "SH_shaking_left_and_right")],
+                            )),
                     )
                     .with_child(Element::new("neutral"))
                     .with_child(el("head_movement", &[("movement", "ND")])),
@@ -613,13 +688,19 @@ mod tests {
         assert_eq!(head.postsynchronization, Some(PostSync::LastsLonger));
         assert_eq!(
             head.steps[0].items,
-            [HeadMovement::NoddingUpAndDown, HeadMovement::ShakingLeftAndRight]
+            [
+                HeadMovement::NoddingUpAndDown,
+                HeadMovement::ShakingLeftAndRight
+            ]
         );
         assert!(head.steps[1].neutral_before);
         assert_eq!(head.steps[1].items, [HeadMovement::Nd]);
         let mouth = s.nonmanual.mouthing.as_ref().unwrap();
         assert!(mouth.fitpicturetomanual);
-        assert_eq!(mouth.steps[1].items, [MouthingItem::Gesture(MouthGesture::L35)]);
+        assert_eq!(
+            mouth.steps[1].items,
+            [MouthingItem::Gesture(MouthGesture::L35)]
+        );
         // The long form is written as its code.
         let back = write_sign(&s);
         let par = &back.children[0].children[0].children[0];
@@ -636,9 +717,15 @@ mod tests {
 
     #[test]
     fn compound_manual_and_part_order() {
-        let part = |hs: &str| Element::new("sign_manual").with_child(el("handconfig", &[("handshape", hs)]));
+        let part = |hs: &str| {
+            Element::new("sign_manual").with_child(el("handconfig", &[("handshape", hs)]))
+        };
         let tree = el("hamgestural_sign", &[("gloss", "compound")])
-            .with_child(Element::new("sign_manual").with_child(part("fist")).with_child(part("flat")))
+            .with_child(
+                Element::new("sign_manual")
+                    .with_child(part("fist"))
+                    .with_child(part("flat")),
+            )
             .with_child(Element::new("sign_nonmanual").with_child(
                 Element::new("eyegaze_tier").with_child(el("eye_gaze", &[("direction", "AD")])),
             ));

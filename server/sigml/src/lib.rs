@@ -382,7 +382,7 @@ fn inherit(sign: &mut Sign, shared: &document::Nonmanual, speed: Option<f32>) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::document::{HandConfigItem, HeadMovement, Handshape};
+    use crate::document::{HandConfigItem, Handshape, HeadMovement};
 
     #[test]
     fn mixed_document_keeps_good_signs_and_reports_the_bad_one() {
@@ -413,10 +413,11 @@ mod tests {
         assert_eq!(warnings, 1, "the avatar element is ignored with a warning");
         // The converted sign is typed like any other.
         let manual = p.document.signs[0].manual.as_ref().unwrap();
-        assert!(manual
-            .hand_configs
-            .iter()
-            .any(|h| matches!(h, HandConfigItem::Both(c) if c.handshape == Some(Handshape::Flat))));
+        assert!(
+            manual.hand_configs.iter().any(
+                |h| matches!(h, HandConfigItem::Both(c) if c.handshape == Some(Handshape::Flat))
+            )
+        );
         // The output is a gestural document with both signs.
         let out = parse(to_gestural_xml(&p).as_bytes());
         assert!(out.diagnostics.is_empty(), "{:?}", out.diagnostics);
@@ -432,12 +433,18 @@ mod tests {
 </hamgestural_segment></sigml>"#;
         let p = parse(src.as_bytes());
         assert!(p.diagnostics.is_empty(), "{:?}", p.diagnostics);
-        let [a, b] = p.document.signs.as_slice() else { panic!() };
+        let [a, b] = p.document.signs.as_slice() else {
+            panic!()
+        };
         assert_eq!(a.timing.speed, Some(1.5));
         assert_eq!(b.timing.speed, Some(2.0));
         let head = |s: &Sign| s.nonmanual.head.as_ref().unwrap().steps[0].items[0];
         assert_eq!(head(a), HeadMovement::NoddingUpAndDown);
-        assert_eq!(head(b), HeadMovement::ShakingLeftAndRight, "the sign's own tier wins");
+        assert_eq!(
+            head(b),
+            HeadMovement::ShakingLeftAndRight,
+            "the sign's own tier wins"
+        );
     }
 
     #[test]
@@ -446,7 +453,9 @@ mod tests {
         assert!(p.diagnostics.is_empty(), "{:?}", p.diagnostics);
         assert_eq!(p.document.signs.len(), 1);
         let p = parse_hamnosys("\u{E001}\u{E020}x");
-        let [d] = p.diagnostics.as_slice() else { panic!("{:?}", p.diagnostics) };
+        let [d] = p.diagnostics.as_slice() else {
+            panic!("{:?}", p.diagnostics)
+        };
         assert!(d.is_error());
         assert_eq!((d.line, d.column, d.offset), (1, 3, 6), "{d}");
         assert_eq!(d.sign_index, Some(0));

@@ -34,7 +34,8 @@ fn signcast(args: &[&str], stdin: Option<&str>) -> Output {
 }
 
 fn temp_file(name: &str, text: &str) -> PathBuf {
-    let path = std::env::temp_dir().join(format!("signcast-sigml-cli-{}-{name}", std::process::id()));
+    let path =
+        std::env::temp_dir().join(format!("signcast-sigml-cli-{}-{name}", std::process::id()));
     std::fs::write(&path, text).unwrap();
     path
 }
@@ -53,13 +54,25 @@ fn to_gestural_prints_converted_signs_and_reports_the_failing_one() {
     let stderr = text(&out.stderr);
     // stdout is a Gestural SiGML document of the two good signs, in order.
     let parsed = signcast_sigml::parse(stdout.as_bytes());
-    assert!(parsed.diagnostics.is_empty(), "{stdout}\n{:?}", parsed.diagnostics);
-    let glosses: Vec<&str> = parsed.document.signs.iter().map(|s| s.gloss.as_str()).collect();
+    assert!(
+        parsed.diagnostics.is_empty(),
+        "{stdout}\n{:?}",
+        parsed.diagnostics
+    );
+    let glosses: Vec<&str> = parsed
+        .document
+        .signs
+        .iter()
+        .map(|s| s.gloss.as_str())
+        .collect();
     assert_eq!(glosses, ["chest", "fist"]);
     assert!(stdout.contains(r#"location="chest""#), "{stdout}");
     assert!(!stdout.contains("hns_sign"), "{stdout}");
     // One diagnostic line: FILE:LINE:COL: sign N "gloss": message.
-    let want = format!("{}:6:18: sign 2 \"broken\": <handconfig>: attribute handshape=\"spoon\"", path.display());
+    let want = format!(
+        "{}:6:18: sign 2 \"broken\": <handconfig>: attribute handshape=\"spoon\"",
+        path.display()
+    );
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
     assert!(stderr.starts_with(&want), "{stderr}\nwanted {want}");
     std::fs::remove_file(path).unwrap();
@@ -89,13 +102,24 @@ fn check_prints_only_diagnostics() {
     assert!(out.stdout.is_empty());
     let stderr = text(&out.stderr);
     assert!(stderr.starts_with("<stdin>:"), "{stderr}");
-    assert!(stderr.contains("ends inside <sigml>"), "malformed XML is reported: {stderr}");
+    assert!(
+        stderr.contains("ends inside <sigml>"),
+        "malformed XML is reported: {stderr}"
+    );
     std::fs::remove_file(good).unwrap();
 }
 
 #[test]
 fn hamnosys_strings_convert_and_bad_ones_name_the_character() {
-    let out = signcast(&["sigml", "to-gestural", "--hamnosys", "\u{E001}\u{E020}\u{E03C}\u{E052}"], None);
+    let out = signcast(
+        &[
+            "sigml",
+            "to-gestural",
+            "--hamnosys",
+            "\u{E001}\u{E020}\u{E03C}\u{E052}",
+        ],
+        None,
+    );
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     let parsed = signcast_sigml::parse(&out.stdout);
     assert_eq!(parsed.document.signs.len(), 1);

@@ -247,6 +247,14 @@ fn single_body_target(
 
 fn torso_touch(sk: &Skeleton, rest: &World, site: BodySite, col: f32) -> Option<Target> {
     use BodySite::*;
+    if site == Shouldertop {
+        // On top of the shoulder joint of that side (anna's A-?ST sites are misplaced).
+        let arm = if col < 0.0 { &sk.arms[Hand::Nondominant.index()] } else { &sk.arms[Hand::Dominant.index()] };
+        return Some(Target {
+            point: rest.pos[arm.upper] + Vec3::new(0.0, 0.07, 0.02),
+            hand_point: HandPoint::Default,
+        });
+    }
     let row = match site {
         Shoulders => "S",
         Chest => "C",

@@ -276,10 +276,14 @@ impl Planner<'_> {
             } => self.duration(dominant).max(self.duration(nondominant)),
             MotionKind::Repeat { motion, repetition } => {
                 let d = self.duration(motion);
-                let (n, returns) = repeat_counts(repetition.repetition, repetition.second_repetition);
                 let ret = if returns_to_start(motion) { 0.0 } else { t.lax_return * d };
-                n as f32 * d + returns as f32 * ret
-                    + if matches!(repetition.repetition, Some(Repetition::Reverse)) { 0.0 } else { 0.0 }
+                repeat_program(repetition.repetition, repetition.second_repetition)
+                    .iter()
+                    .map(|s| match s {
+                        Step::Motion | Step::Reverse => d,
+                        Step::Return => ret,
+                    })
+                    .sum()
             }
             MotionKind::Target { motion, .. } => self.duration(motion),
         };
@@ -390,33 +394,31 @@ impl Planner<'_> {
             MotionKind::Repeat { motion, repetition } => {
                 let start = st.clone();
                 let d = self.duration(motion);
-                let (n, _) = repeat_counts(repetition.repetition, repetition.second_repetition);
-                let kinds = [repetition.repetition, repetition.second_repetition];
-                let reverse = kinds.contains(&Some(Repetition::Reverse));
-                let cont = kinds
-                    .iter()
-                    .any(|k| matches!(k, Some(Repetition::Continue) | Some(Repetition::ContinueSeveral)));
                 let mut tt = t0;
-                for i in 0..n {
-                    if i > 0 {
-                        if reverse && i == 1 {
-                            // Back along the same way, as long as the motion took.
-                            let to = start.pose.clone();
-                            let back_t = tt + d;
-                            self.push(out, st, tt, back_t, to, Path::Line, Profile::Targetted);
-                            st.cfg = start.cfg.clone();
-                            tt = back_t;
-                            continue;
+                let mut seg_start = st.clone();
+                for step in repeat_program(repetition.repetition, repetition.second_repetition) {
+                    match step {
+                        Step::Motion => {
+                            seg_start = st.clone();
+                            self.plan(motion, st, &mut tt, out);
                         }
-                        if !cont && !returns_to_start(motion) {
-                            let ret = self.timing.lax_return * d;
-                            let to = start.pose.clone();
-                            self.push(out, st, tt, tt + ret, to, Path::Line, Profile::Lax);
-                            st.cfg = start.cfg.clone();
-                            tt += ret;
+                        Step::Reverse => {
+                            // Back along the same way, as long as the motion took.
+                            let to = seg_start.pose.clone();
+                            self.push(out, st, tt, tt + d, to, Path::Line, Profile::Targetted);
+                            st.cfg = seg_start.cfg.clone();
+                            tt += d;
+                        }
+                        Step::Return => {
+                            if !returns_to_start(motion) {
+                                let ret = self.timing.lax_return * d;
+                                let to = start.pose.clone();
+                                self.push(out, st, tt, tt + ret, to, Path::Line, Profile::Lax);
+                                st.cfg = start.cfg.clone();
+                                tt += ret;
+                            }
                         }
                     }
-                    self.plan(motion, st, &mut tt, out);
                 }
                 if tt < t1 - 1e-4 {
                     let to = st.pose.clone();
@@ -711,16 +713,39 @@ fn wrist_table(m: WristMotionKind) -> (f32, f32, f32, f32) {
     }
 }
 
-/// Performances and return strokes for a repetition (sigml.md §3.5.3: fromstart + fromstart is
-/// three performances; several is three).
-fn repeat_counts(first: Option<Repetition>, second: Option<Repetition>) -> (usize, usize) {
-    let n = |r: Option<Repetition>| match r {
-        Some(Repetition::FromstartSeveral) | Some(Repetition::ContinueSeveral) | Some(Repetition::Manyrandom) => 2,
-        Some(_) => 1,
-        None => 0,
-    };
-    let total = 1 + n(first) + n(second);
-    (total, total - 1)
+/// One step of a repetition.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Step {
+    /// The motion itself.
+    Motion,
+    /// The motion backwards.
+    Reverse,
+    /// A lax return to where the repetition started.
+    Return,
+}
+
+/// The steps of a repetition (sigml.md §3.5.3: fromstart + fromstart is three performances,
+/// several is three, reverse + reverse is to, fro, to, fro).
+fn repeat_program(first: Option<Repetition>, second: Option<Repetition>) -> Vec<Step> {
+    let mut steps = vec![Step::Motion];
+    for rep in [first, second].into_iter().flatten() {
+        match rep {
+            Repetition::Fromstart | Repetition::Swap => steps.extend([Step::Return, Step::Motion]),
+            Repetition::FromstartSeveral | Repetition::Manyrandom => {
+                steps.extend([Step::Return, Step::Motion, Step::Return, Step::Motion]);
+            }
+            Repetition::Continue => steps.push(Step::Motion),
+            Repetition::ContinueSeveral => steps.extend([Step::Motion, Step::Motion]),
+            Repetition::Reverse => {
+                if steps.len() > 1 {
+                    steps.push(Step::Motion);
+                }
+                steps.push(Step::Reverse);
+            }
+            Repetition::Tofroto => steps.extend([Step::Reverse, Step::Motion]),
+        }
+    }
+    steps
 }
 
 /// Motions that end where they began (whole circles, oscillations) need no return stroke.

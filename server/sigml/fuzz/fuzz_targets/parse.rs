@@ -15,7 +15,11 @@ fuzz_target!(|data: &[u8]| {
     }
     let xml = signcast_sigml::to_gestural_xml(&parsed);
     let again = signcast_sigml::parse(xml.as_bytes());
-    assert!(!again.has_errors(), "written output does not read back: {:?}", again.diagnostics);
+    assert!(
+        !again.has_errors(),
+        "written output does not read back: {:?}",
+        again.diagnostics
+    );
     assert_eq!(again.document.signs.len(), parsed.document.signs.len());
     // Also the HamNoSys string entry point, on the same bytes as text.
     if let Ok(text) = std::str::from_utf8(data) {

@@ -45,7 +45,7 @@ pub fn parse(tokens: &[Sym]) -> Result<Signs, SyntaxError> {
             return Ok(Signs(signs));
         }
         if !p.eat(Sym::Plus) {
-            p.fail("another motion, a repetition, hamplus or the end of the sign");
+            p.fail("the end of the sign");
             return Err(p.error());
         }
     }
@@ -1156,7 +1156,7 @@ impl<'a> Parser<'a> {
     fn sizechange(&mut self) -> Option<SizeChange> {
         let dir = self.opt_if(
             |s| matches!(s, Sym::Increasing | Sym::Decreasing),
-            "hamincreasing or hamdecreasing",
+            "a size change",
         )?;
         let size = self.size();
         Some(SizeChange { dir, size })
@@ -1585,4 +1585,79 @@ fn is_repetition(s: Sym) -> bool {
             | Repeatcontinueseveral
             | Repeatreverse
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn syms(tags: &str) -> Vec<Sym> {
+        tags.split_whitespace()
+            .map(|t| Sym::from_tag(&format!("ham{t}")).unwrap())
+            .collect()
+    }
+
+    #[test]
+    fn typed_tree_of_a_two_handed_sign() {
+        let signs = parse(&syms(
+            "symmlr flathand extfingeru palml chest moveo repeatfromstart",
+        ))
+        .unwrap();
+        let [sign] = signs.0.as_slice() else {
+            panic!("{signs:?}")
+        };
+        assert_eq!(
+            sign.symmetry,
+            Some(Symmetry {
+                lr: true,
+                ..Symmetry::default()
+            })
+        );
+        let Config::Two {
+            hand: HandCfg2::Shared { shape, orient },
+            location: Some(Location2::One(Location1::BodyArm(LocationBodyArm::Site { first, .. }))),
+        } = &sign.config
+        else {
+            panic!("{:?}", sign.config)
+        };
+        assert!(matches!(shape, Handshape2::One(h) if h.base.class == Sym::Flathand));
+        assert!(
+            matches!(orient, Some(Orient2::Shared(ExtFiDir2::One(_), PalmOr2::One(p))) if p.dir == Sym::Palml)
+        );
+        assert_eq!(first.site, Sym::Chest);
+        let [action] = sign.actions.as_slice() else {
+            panic!("{:?}", sign.actions)
+        };
+        assert!(matches!(
+            &action.rep,
+            Some(Repetitions {
+                kind: RepKind::Plain {
+                    first: Sym::Repeatfromstart,
+                    second: None,
+                    etc: false
+                },
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn furthest_failure_is_reported_with_expectations() {
+        let e = parse(&syms(
+            "flathand extfingeru palml chest moveo fingertip fist",
+        ))
+        .unwrap_err();
+        assert_eq!(e.index, 6);
+        assert!(!e.too_deep);
+        assert!(
+            e.expected.iter().any(|x| x == "the end of the sign"),
+            "{e:?}"
+        );
+        let e = parse(&syms("extfingeru")).unwrap_err();
+        assert_eq!(
+            (e.index, e.expected.contains(&"a handshape".to_string())),
+            (0, true),
+            "{e:?}"
+        );
+    }
 }

@@ -264,7 +264,7 @@ impl Task {
                 if let Some(clip) = self.queue.pop_front() {
                     self.start_clip(clip);
                 } else if self.pending.is_empty() {
-                    if control.is_none() && self.close_when_idle {
+                    if self.close_when_idle {
                         return Reason::Completed;
                     }
                     if phase == Phase::Draining {

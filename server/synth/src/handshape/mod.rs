@@ -182,17 +182,29 @@ pub struct Hands {
     tables: HandTables,
     rigs: [rig::Rig; 2],
     rest: ShapeParams,
+    shape_rate: f32,
 }
+
+/// Rate (per second) of Animgen's handshape controller when config does not give one
+/// (COMMON's `controllers/handshape@timeConstant`).
+pub const DEFAULT_SHAPE_RATE: f32 = 20.0;
 
 impl Hands {
     /// From a loaded avatar: its merged config's hand tables and wait gesture, and its asd.xml
     /// skeleton.
     pub fn from_avatar(avatar: &Avatar) -> Result<Hands, HandshapeError> {
-        Hands::new(
+        let mut hands = Hands::new(
             &avatar.config.hands,
             &avatar.asd,
             avatar.config.wait_gesture(),
-        )
+        )?;
+        if let Ok(rate) = avatar.config.f32("controllers/handshape", "timeConstant")
+            && rate.is_finite()
+            && rate > 0.0
+        {
+            hands.shape_rate = rate;
+        }
+        Ok(hands)
     }
 
     /// From the parts: hand tables, skeleton and the `<waitgesture>` element (`None`: the rest
@@ -216,6 +228,7 @@ impl Hands {
             tables: tables.clone(),
             rigs,
             rest,
+            shape_rate: DEFAULT_SHAPE_RATE,
         })
     }
 
@@ -247,6 +260,28 @@ impl Hands {
     /// The rest pose of `side`'s hand.
     pub fn rest_pose(&self, side: Side) -> HandPose {
         self.pose(&self.rest, side)
+    }
+
+    /// The handshape controller's rate (per second) for [`shape_progress`]: config's
+    /// `controllers/handshape@timeConstant` via [`Hands::from_avatar`], else
+    /// [`DEFAULT_SHAPE_RATE`].
+    pub fn shape_rate(&self) -> f32 {
+        self.shape_rate
+    }
+
+    /// The hand `elapsed` seconds into a change from `from` to `to`, as Animgen moves it: a
+    /// blend of the parameters (not of the rotations) at [`shape_progress`].
+    pub fn changing_pose(
+        &self,
+        from: &ShapeParams,
+        to: &ShapeParams,
+        elapsed: f32,
+        side: Side,
+    ) -> HandPose {
+        self.pose(
+            &from.blend(to, shape_progress(elapsed, self.shape_rate)),
+            side,
+        )
     }
 
     /// Index in asd.xml's joint list of each entry of [`HandPose::rotations`]; `None` for a

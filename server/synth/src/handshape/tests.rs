@@ -395,3 +395,30 @@ fn shape_progress_rises_from_0_to_1() {
     // A zero or invalid rate jumps straight to the target.
     assert_eq!(shape_progress(0.01, 0.0), 1.0);
 }
+
+#[test]
+fn changing_pose_blends_parameters_from_start_to_target() {
+    let h = hands();
+    let a = h.params(&shape(Handshape::Flat)).unwrap();
+    let b = h.params(&shape(Handshape::Fist)).unwrap();
+    let close = |x: &HandPose, y: &HandPose| {
+        x.rotations
+            .iter()
+            .zip(&y.rotations)
+            .all(|(p, q)| p.angle_between(*q) < 2e-3)
+    };
+    assert!(close(
+        &h.changing_pose(&a, &b, 0.0, Side::Right),
+        &h.pose(&a, Side::Right)
+    ));
+    assert!(close(
+        &h.changing_pose(&a, &b, 5.0, Side::Right),
+        &h.pose(&b, Side::Right)
+    ));
+    let s = shape_progress(0.05, h.shape_rate());
+    assert!(close(
+        &h.changing_pose(&a, &b, 0.05, Side::Left),
+        &h.pose(&a.blend(&b, s), Side::Left)
+    ));
+    assert_eq!(h.shape_rate(), DEFAULT_SHAPE_RATE);
+}
