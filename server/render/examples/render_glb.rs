@@ -5,14 +5,14 @@
 //!     /work/shared/assets/default-avatar/avatar.glb out.mp4 --size 1280x720 --seconds 3
 //! ```
 //! Options: `--size WxH`, `--fps N`, `--seconds S`, `--camera upper-body|face|full-body`,
-//! `--msaa 1|4`, `--still` (rest pose), `--transparent`, `--frame N` (write only frame N as
-//! a PNG).
+//! `--msaa 1|4`, `--still` (rest pose), `--morph NAME=WEIGHT` (repeatable), `--transparent`,
+//! `--frame N` (write only frame N as a PNG).
 
 use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use glam::{Quat, Vec3};
-use signcast_clip::{BoneTrack, Clip, Curve};
+use signcast_clip::{BoneTrack, Clip, Curve, MorphTrack};
 use signcast_render::{
     Background, Camera, CameraPreset, MemorySink, RenderModel, RenderOptions, RenderSettings,
     Renderer, encode_png, render_to_file,
@@ -60,6 +60,7 @@ fn main() -> Result<()> {
     let mut settings = RenderSettings::default();
     let (mut seconds, mut still, mut frame) = (3.0f32, false, None);
     let mut msaa = None;
+    let mut morphs = Vec::new();
     while let Some(a) = args.next() {
         let mut value = || args.next().with_context(|| format!("{a} needs a value"));
         match a.as_str() {
@@ -80,6 +81,14 @@ fn main() -> Result<()> {
             "--msaa" => msaa = Some(value()?.parse()?),
             "--frame" => frame = Some(value()?.parse::<usize>()?),
             "--still" => still = true,
+            "--morph" => {
+                let v = value()?;
+                let (name, w) = v.split_once('=').context("--morph NAME=WEIGHT")?;
+                morphs.push(MorphTrack {
+                    morph: name.into(),
+                    weight: Curve::constant(w.parse()?),
+                });
+            }
             "--transparent" => settings.background = Background::Transparent,
             _ if a.starts_with("--") => bail!("unknown option {a}"),
             _ => positional.push(a),
@@ -92,7 +101,7 @@ fn main() -> Result<()> {
         .map_err(|_| anyhow::anyhow!("usage: render_glb AVATAR.glb OUT [options]"))?;
     let bytes = std::fs::read(&glb).with_context(|| format!("reading {glb}"))?;
     let model = RenderModel::from_glb(&bytes)?;
-    let clip = if still {
+    let mut clip = if still {
         Clip {
             bones: vec![],
             morphs: vec![],
@@ -102,6 +111,7 @@ fn main() -> Result<()> {
     } else {
         wave(&model, seconds)?
     };
+    clip.morphs = morphs;
     let mut renderer = match Renderer::new(&RenderOptions::default()) {
         Ok(r) => r,
         Err(e) if e.is_no_gpu() => {

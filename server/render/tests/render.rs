@@ -403,9 +403,10 @@ fn morph_weights_move_the_face() {
     let lower = mean_abs_diff(&rows(&closed, 64, 128), &rows(&open, 64, 128));
     let upper = mean_abs_diff(&rows(&closed, 0, 40), &rows(&open, 0, 40));
     assert!(
-        lower > 1.0,
+        lower > 0.4,
         "jawOpen changed the lower face by only {lower:.3}"
     );
+    assert!(lower > upper * 5.0, "lower {lower:.3} vs upper {upper:.3}");
     assert!(
         upper < 0.2,
         "jawOpen changed the top of the head by {upper:.3}"

@@ -190,7 +190,8 @@ pub fn to_gestural_xml(parsed: &Parsed) -> String {
 }
 
 fn hns_message(e: &hamnosys::HnsError) -> String {
-    if e.expected.is_empty() {
+    // The converter's messages usually say what was expected already.
+    if e.expected.is_empty() || e.message.contains("expected") {
         e.to_string()
     } else {
         format!("{e} (expected {})", e.expected.join(", "))

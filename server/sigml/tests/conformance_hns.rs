@@ -218,6 +218,10 @@ fn corpus_matches_the_reference_converter() {
         tally.compare_document(&name, &read_tree(path), &read_tree(&out));
     }
     tally.report("corpus");
+    println!("justified differences (converter bugs fixed on purpose):");
+    for (file, i, why) in JUSTIFIED {
+        println!("  {file} sign {i}: {why}");
+    }
     assert!(tally.signs > 500, "only {} signs found", tally.signs);
     let (unexpected, stale) = tally.unjustified(JUSTIFIED);
     assert!(

@@ -160,10 +160,25 @@ fn plan_manual(rig: &Rig, m: &Manual, start: f32, prev: &[HandPose; 2]) -> Resul
             }
         }
         Some(Location::BodyArm(b)) => {
-            let t = body_point(b, Hand::Dominant, false);
+            // Both hands at a central site go to either side of it.
+            let mut b = b.clone();
+            if both && b.side.is_none() {
+                b.side = Some(Side::RightAt);
+                if b.second_location.is_some() && b.second_side.is_none() {
+                    b.second_side = Some(Side::RightAt);
+                }
+            }
+            let t = body_point(&b, Hand::Dominant, false);
             init[0] = pose_at(&pd, &t, 0);
             if nd_active {
-                let tn = body_point(b, Hand::Nondominant, true);
+                let tn = if both {
+                    body_point(&b, Hand::Nondominant, true)
+                } else {
+                    // A passive hand waits in front of the chest.
+                    let mut t = body_point(&neutral, Hand::Nondominant, false);
+                    t.hand_point = HandPoint::Palm;
+                    t
+                };
                 init[1] = pose_at(&pn, &tn, 1);
             }
         }
@@ -177,7 +192,7 @@ fn plan_manual(rig: &Rig, m: &Manual, start: f32, prev: &[HandPose; 2]) -> Resul
                 init[0] = pose_at(&pd, &body_point(&neutral, Hand::Dominant, false), 0);
             }
             if let SimpleLocation::BodyArm(b) = nondominant {
-                init[1] = pose_at(&pn, &body_point(b, Hand::Nondominant, mirror_nd), 1);
+                init[1] = pose_at(&pn, &body_point(b, Hand::Nondominant, false), 1);
             } else {
                 init[1] = pose_at(&pn, &body_point(&neutral, Hand::Nondominant, true), 1);
             }

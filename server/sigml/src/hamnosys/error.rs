@@ -5,8 +5,10 @@ use crate::tree;
 /// A HamNoSys sign that is not valid HamNoSys 4 (or uses a symbol outside the grammar).
 ///
 /// `token_index` counts the symbols of the sign from 0 (the `ham*` elements of
-/// `hamnosys_manual`, or the characters of a string); `pos` is the source position of the
-/// offending tag element, `char_offset` the character offset in a string.
+/// `hamnosys_manual`, or the characters of a string; for a bad non-manual element, the index of
+/// that `hnm_*` element); `pos` is the source position of the offending element,
+/// `char_offset` the character offset in a string. `expected` lists what the grammar would
+/// have accepted at that token.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{}", render(self))]
 pub struct HnsError {

@@ -141,10 +141,13 @@ fn convert_tokens(tokens: &[Token]) -> Result<tree::Element, HnsError> {
     Ok(convert::sign_manual(&signs))
 }
 
+/// "a, b or c"; long lists are cut (the full list stays in [`HnsError::expected`]).
 fn join_alternatives(v: &[String]) -> String {
+    const SHOWN: usize = 6;
     match v {
         [] => String::new(),
         [one] => one.clone(),
+        _ if v.len() > SHOWN => format!("{} or another symbol", v[..SHOWN].join(", ")),
         [rest @ .., last] => format!("{} or {last}", rest.join(", ")),
     }
 }

@@ -2,7 +2,7 @@
 //! calls the front end and synthesis.
 
 use glam::Quat;
-use signcast_clip::{BoneTrack, Clip, Curve, MorphTrack, SignSpan};
+use signcast_clip::{BoneTrack, Clip, Curve, MorphTrack};
 use signcast_sigml::tree;
 
 use super::config::Limits;
@@ -61,90 +61,104 @@ impl From<AnimateError> for ApiError {
     }
 }
 
-/// Turn `sigml` into a clip for `avatar`. Pure and synchronous; callers run it off the async
-/// threads.
+/// Turn `sigml` into a clip for `avatar`: parse (HNS-SiGML, HamNoSys, gestural SiGML),
+/// synthesise on the avatar's prepared rig, and put the tracks in the avatar's rig order.
+/// Strict: any error in any sign fails the request, naming the sign and its position. Pure
+/// and synchronous; callers run it off the async threads.
 pub fn animate(avatar: &AvatarEntry, sigml: &[u8], limits: &Limits) -> Result<Clip, AnimateError> {
     if sigml.len() > limits.max_sigml_bytes {
         return Err(AnimateError::TooLarge { size: sigml.len(), limit: limits.max_sigml_bytes });
     }
-    let root = tree::parse(sigml, tree::Limits::default()).map_err(|e| AnimateError::Xml {
-        line: e.pos.line,
-        column: e.pos.column,
-        message: e.message,
-    })?;
-    if root.name != "sigml" {
+    let parsed = signcast_sigml::parse(sigml);
+    if let Some(d) = parsed.diagnostics.iter().find(|d| d.is_error()) {
+        return Err(classify(sigml, d));
+    }
+    let doc = &parsed.document;
+    if doc.signs.len() > limits.max_signs {
+        return Err(AnimateError::TooManySigns { count: doc.signs.len(), limit: limits.max_signs });
+    }
+    if doc.signs.is_empty() {
         return Err(AnimateError::Sigml {
-            line: root.pos.line,
-            column: root.pos.column,
+            line: 1,
+            column: 1,
             sign: None,
-            message: format!("expected <sigml> as the root element, found <{}>", root.name),
+            message: "the document has no sign".into(),
         });
     }
-    let signs: Vec<&tree::Element> = root
-        .children
-        .iter()
-        .filter(|c| matches!(c.name.as_str(), "hns_sign" | "hamgestural_sign"))
-        .collect();
-    if signs.len() > limits.max_signs {
-        return Err(AnimateError::TooManySigns { count: signs.len(), limit: limits.max_signs });
-    }
-    if signs.is_empty() {
-        return Err(AnimateError::Sigml {
-            line: root.pos.line,
-            column: root.pos.column,
-            sign: None,
-            message: "the document has no hns_sign or hamgestural_sign".into(),
+    let rig = avatar.rig().map_err(|message| AnimateError::Synthesis { sign: None, message })?;
+    let options = signcast_synth::Options::default();
+    let synthesis = signcast_synth::synthesize_with(doc, rig, &options);
+    if let Some(f) = synthesis.failures.first() {
+        let sign = doc.signs.get(f.index).map_or(f.index, |s| s.source.sign_index);
+        return Err(AnimateError::Synthesis {
+            sign: Some(sign),
+            message: format!("{:?}: {}", f.gloss, f.message),
         });
     }
-    let clip = stand_in_synthesis(avatar, &signs);
-    if clip.duration > limits.max_clip_seconds {
+    let clip = conform(synthesis.clip, avatar);
+    if !(clip.duration <= limits.max_clip_seconds) {
         return Err(AnimateError::TooLong { seconds: clip.duration, limit: limits.max_clip_seconds });
     }
     Ok(clip)
 }
 
-/// STAND-IN until signcast-synth lands: one second per sign, the right arm swinging about
-/// its rest pose. It exercises the transport with the avatar's real skeleton; it is not
-/// signing.
-fn stand_in_synthesis(avatar: &AvatarEntry, signs: &[&tree::Element]) -> Clip {
-    const SIGN_SECONDS: f32 = 1.0;
-    let duration = SIGN_SECONDS * signs.len() as f32;
-    let bones = avatar
+/// Name a front-end error: malformed XML, invalid HamNoSys (in an `hns_sign`), or other
+/// SiGML problems.
+fn classify(sigml: &[u8], d: &signcast_sigml::Diagnostic) -> AnimateError {
+    let message = d.to_string();
+    let Some(sign) = d.sign_index else {
+        // No sign: the document itself. Malformed XML is the one case the tree cannot be built.
+        return match tree::parse(sigml, tree::Limits::default()) {
+            Err(_) => AnimateError::Xml { line: d.line, column: d.column, message },
+            Ok(_) => AnimateError::Sigml { line: d.line, column: d.column, sign: None, message },
+        };
+    };
+    // Which element the error is in: the last top-level element starting before it.
+    let in_hns = tree::parse(sigml, tree::Limits::default()).ok().is_some_and(|root| {
+        root.name == "hns_sign"
+            || root
+                .children
+                .iter()
+                .take_while(|c| c.pos.offset <= d.offset)
+                .last()
+                .is_some_and(|c| c.name == "hns_sign")
+    });
+    if in_hns {
+        AnimateError::Hamnosys { line: d.line, column: d.column, sign, message }
+    } else {
+        AnimateError::Sigml { line: d.line, column: d.column, sign: Some(sign), message }
+    }
+}
+
+/// Tracks in the avatar's rig order (the stream header's order): a bone synthesis did not
+/// animate holds its rest rotation; a morph it did not drive stays at zero.
+fn conform(clip: Clip, avatar: &AvatarEntry) -> Clip {
+    let mut bones: Vec<Option<BoneTrack>> = clip.bones.into_iter().map(Some).collect();
+    let mut take_bone = |name: &str| {
+        bones.iter_mut().find(|b| b.as_ref().is_some_and(|b| b.bone == name)).and_then(Option::take)
+    };
+    let bone_tracks = avatar
         .bones
         .iter()
         .map(|b| {
-            let rest = Quat::from_array(b.rest_rotation).normalize();
-            let moving = b.name.starts_with('R') && b.name != "ROOT" && b.name != "REYE";
-            let rotation = if moving {
-                let keys = signs.len() * 4 + 1;
-                let times: Vec<f32> = (0..keys).map(|k| k as f32 * SIGN_SECONDS / 4.0).collect();
-                let values = (0..keys)
-                    .map(|k| rest * Quat::from_rotation_x(0.4 * ((k as f32) * 1.3).sin()))
-                    .collect();
-                Curve::new(times, values).unwrap_or_else(|_| Curve::constant(rest))
-            } else {
-                Curve::constant(rest)
-            };
-            BoneTrack {
+            take_bone(&b.name).unwrap_or_else(|| BoneTrack {
                 bone: b.name.clone(),
                 rest_translation: b.rest_translation.into(),
-                rotation,
-            }
+                rotation: Curve::constant(Quat::from_array(b.rest_rotation).normalize()),
+            })
         })
         .collect();
-    let morphs = avatar
+    let mut morphs: Vec<Option<MorphTrack>> = clip.morphs.into_iter().map(Some).collect();
+    let morph_tracks = avatar
         .morphs
         .iter()
-        .map(|m| MorphTrack { morph: m.clone(), weight: Curve::constant(0.0) })
-        .collect();
-    let signs = signs
-        .iter()
-        .enumerate()
-        .map(|(i, s)| SignSpan {
-            gloss: s.attr("gloss").unwrap_or_default().to_string(),
-            start: i as f32 * SIGN_SECONDS,
-            end: (i + 1) as f32 * SIGN_SECONDS,
+        .map(|m| {
+            morphs
+                .iter_mut()
+                .find(|t| t.as_ref().is_some_and(|t| &t.morph == m))
+                .and_then(Option::take)
+                .unwrap_or_else(|| MorphTrack { morph: m.clone(), weight: Curve::constant(0.0) })
         })
         .collect();
-    Clip { bones, morphs, signs, duration }
+    Clip { bones: bone_tracks, morphs: morph_tracks, signs: clip.signs, duration: clip.duration }
 }

@@ -29,6 +29,8 @@ pub struct AvatarEntry {
     pub bones: Vec<RigBone>,
     /// CAS morph ids, in order.
     pub morphs: Vec<String>,
+    /// What synthesis needs, prepared once at load (or why this avatar cannot sign).
+    rig: Result<signcast_synth::Rig, String>,
     /// The glb, built on first request (export is much slower than a lookup).
     glb: OnceLock<Result<Arc<[u8]>, String>>,
 }
@@ -51,7 +53,13 @@ impl AvatarEntry {
             })
             .collect();
         let morphs = avatar.cas_morph_ids();
-        Self { name, avatar, bones, morphs, glb: OnceLock::new() }
+        let rig = signcast_synth::Rig::new(&avatar.asd, &avatar.config).map_err(|e| e.to_string());
+        Self { name, avatar, bones, morphs, rig, glb: OnceLock::new() }
+    }
+
+    /// The synthesis rig, or why the avatar cannot sign.
+    pub fn rig(&self) -> Result<&signcast_synth::Rig, String> {
+        self.rig.as_ref().map_err(|e| format!("avatar {:?} cannot sign: {e}", self.name))
     }
 
     /// The avatar as binary glTF, or why there is none.

@@ -1,0 +1,1 @@
+//! signcast client SDK (in progress).

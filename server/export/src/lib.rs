@@ -1,0 +1,1 @@
+//! Clip export formats (in progress).
