@@ -13,7 +13,26 @@ use std::time::Instant;
 
 use glam::{Quat, Vec3};
 use signcast_clip::{BoneTrack, Clip, Curve, MorphTrack};
-use signcast_render::{MemorySink, Mp4Sink, RenderModel, RenderOptions, RenderSettings, Renderer};
+use signcast_render::{
+    FrameImage, FrameSink, MemorySink, Mp4Sink, RenderError, RenderModel, RenderOptions,
+    RenderSettings, Renderer, VideoInfo,
+};
+
+/// Takes frames and drops them: the cost of drawing and reading back alone.
+struct NullSink;
+
+impl FrameSink for NullSink {
+    fn begin(&mut self, _: &VideoInfo) -> Result<(), RenderError> {
+        Ok(())
+    }
+    fn frame(&mut self, f: &FrameImage<'_>) -> Result<(), RenderError> {
+        std::hint::black_box(f.rgba.first());
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<(), RenderError> {
+        Ok(())
+    }
+}
 
 fn avatar() -> Option<PathBuf> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
@@ -79,6 +98,14 @@ fn cpu_seconds() -> Option<f64> {
     Some((utime + stime) / 100.0)
 }
 
+/// CPU milliseconds per frame since `since`, as text.
+fn cpu_ms(since: Option<f64>, frames: usize) -> String {
+    match (since, cpu_seconds()) {
+        (Some(a), Some(b)) => format!("{:.1}", (b - a) * 1000.0 / frames.max(1) as f64),
+        _ => "-".into(),
+    }
+}
+
 fn main() {
     let Some(path) = avatar() else {
         println!("default avatar glb not found (set SIGNCAST_DEFAULT_AVATAR): no benchmark");
@@ -104,8 +131,17 @@ fn main() {
         model.morph_names().len()
     );
     println!(
-        "{:>10} {:>5} {:>7} {:>11} {:>9} {:>10} {:>13} {:>8}",
-        "size", "msaa", "frames", "render fps", "mp4 fps", "RT factor", "CPU ms/frame", "Mbit/s"
+        "{:>10} {:>5} {:>7} {:>11} {:>11} {:>11} {:>9} {:>10} {:>10} {:>7}",
+        "size",
+        "msaa",
+        "frames",
+        "render fps",
+        "render CPU",
+        "encode CPU",
+        "mp4 fps",
+        "RT factor",
+        "total CPU",
+        "Mbit/s"
     );
     for (w, h) in [(640u32, 360u32), (1280, 720), (1920, 1080)] {
         for msaa in [1u32, 4] {
@@ -123,12 +159,34 @@ fn main() {
                 .unwrap();
 
             let start = Instant::now();
-            let mut mem = MemorySink::default();
+            let cpu0 = cpu_seconds();
             let frames = renderer
-                .render_clip(&model, &clip, &settings, &mut mem)
+                .render_clip(&model, &clip, &settings, &mut NullSink)
                 .unwrap()
                 .frames;
             let render_fps = frames as f64 / start.elapsed().as_secs_f64();
+            let render_cpu = cpu_ms(cpu0, frames);
+
+            // Encoding alone, on frames rendered beforehand.
+            let mut mem = MemorySink::default();
+            renderer
+                .render_clip(&model, &clip, &settings, &mut mem)
+                .unwrap();
+            let info = mem.info.unwrap();
+            let mut sink = Mp4Sink::new(Vec::new());
+            let cpu0 = cpu_seconds();
+            sink.begin(&info).unwrap();
+            for (index, rgba) in mem.frames.iter().enumerate() {
+                sink.frame(&FrameImage {
+                    index,
+                    width: w,
+                    height: h,
+                    rgba,
+                })
+                .unwrap();
+            }
+            sink.finish().unwrap();
+            let encode_cpu = cpu_ms(cpu0, frames);
             drop(mem);
 
             let start = Instant::now();
@@ -138,27 +196,27 @@ fn main() {
                 .render_clip(&model, &clip, &settings, &mut Mp4Sink::new(&mut mp4))
                 .unwrap();
             let fps = frames as f64 / start.elapsed().as_secs_f64();
-            let cpu_ms = match (cpu0, cpu_seconds()) {
-                (Some(a), Some(b)) => format!("{:.1}", (b - a) * 1000.0 / frames as f64),
-                _ => "-".into(),
-            };
+            let total_cpu = cpu_ms(cpu0, frames);
             println!(
-                "{:>10} {:>5} {:>7} {:>11.1} {:>9.1} {:>9.2}x {:>13} {:>8.2}",
+                "{:>10} {:>5} {:>7} {:>11.1} {:>11} {:>11} {:>9.1} {:>9.2}x {:>10} {:>7.2}",
                 format!("{w}x{h}"),
                 msaa,
                 frames,
                 render_fps,
+                render_cpu,
+                encode_cpu,
                 fps,
                 fps / 25.0,
-                cpu_ms,
+                total_cpu,
                 mp4.len() as f64 * 8.0 / 1e6 / f64::from(seconds)
             );
         }
     }
     println!(
-        "render fps: into memory (draw + readback); mp4 fps: with H.264 encoding and muxing; \
-         RT factor: mp4 fps / 25; CPU ms/frame: all threads, mp4 run (≈ wall time per frame on \
-         one free core)"
+        "render fps: draw + readback into a sink that drops frames (wall clock); CPU columns: \
+         ms of CPU per frame, all threads (lavapipe rasterises on its own threads), for that \
+         run: render, H.264 + MP4 alone, and the whole mp4 render; mp4 fps: whole render with \
+         encoding (wall clock); RT factor: mp4 fps / 25"
     );
     if let Ok(load) = std::fs::read_to_string("/proc/loadavg") {
         println!("load average during the run: {}", load.trim());

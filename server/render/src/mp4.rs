@@ -7,7 +7,7 @@ use std::path::Path;
 use muxide::api::{Muxer, MuxerBuilder, VideoCodec};
 use openh264::OpenH264API;
 use openh264::encoder::{
-    BitRate, Encoder, EncoderConfig, FrameRate, FrameType, IntraFramePeriod, QpRange,
+    BitRate, Complexity, Encoder, EncoderConfig, FrameRate, FrameType, IntraFramePeriod, QpRange,
     RateControlMode, UsageType,
 };
 use openh264::formats::{RgbaSliceU8, YUVBuffer};
@@ -119,7 +119,13 @@ impl<W: Output> FrameSink for Mp4Sink<W> {
             .skip_frames(false)
             .rate_control_mode(RateControlMode::Off)
             .qp(QpRange::new(self.qp.0, self.qp.1))
-            .intra_frame_period(IntraFramePeriod::from_num_frames(keyframe_every));
+            .intra_frame_period(IntraFramePeriod::from_num_frames(keyframe_every))
+            // Synthetic frames on a plain background: the analysis passes buy little and
+            // cost a third of the encoding time.
+            .complexity(Complexity::Low)
+            .scene_change_detect(false)
+            .background_detection(false)
+            .adaptive_quantization(false);
         let encoder = Encoder::with_api_config(OpenH264API::from_source(), config).map_err(err)?;
         let writer = self
             .writer

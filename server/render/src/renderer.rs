@@ -870,23 +870,31 @@ impl Renderer {
             .map_err(|e| RenderError::Gpu(format!("frame {}: readback: {e}", p.index)))?;
         self.check_errors(&format!("frame {}", p.index))?;
         let buffer = &t.readback[p.slot];
-        {
+        let result = {
             let data = buffer
                 .get_mapped_range(..)
                 .map_err(|e| RenderError::Gpu(format!("frame {}: {e}", p.index)))?;
             let row = t.width as usize * 4;
-            tight.clear();
-            for r in data.chunks(t.padded_row as usize).take(t.height as usize) {
-                tight.extend_from_slice(r.get(..row).unwrap_or(r));
-            }
-        }
+            // Rows are padded to 256 bytes; when they need no padding (widths that are a
+            // multiple of 64, as 1280 and 1920) the mapped memory goes to the sink as is.
+            let rgba: &[u8] = if row == t.padded_row as usize {
+                data.get(..row * t.height as usize).unwrap_or(&data)
+            } else {
+                tight.clear();
+                for r in data.chunks(t.padded_row as usize).take(t.height as usize) {
+                    tight.extend_from_slice(r.get(..row).unwrap_or(r));
+                }
+                tight
+            };
+            sink.frame(&FrameImage {
+                index: p.index,
+                width: t.width,
+                height: t.height,
+                rgba,
+            })
+        };
         buffer.unmap();
-        sink.frame(&FrameImage {
-            index: p.index,
-            width: t.width,
-            height: t.height,
-            rgba: tight,
-        })
+        result
     }
 }
 

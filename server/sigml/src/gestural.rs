@@ -1,5 +1,5 @@
 //! Gestural SiGML: the element tree of a `hamgestural_sign` read into the typed
-//! [`Document`](crate::document::Document) and written back.
+//! [`Document`] and written back.
 //!
 //! Reading is strict about vocabulary — an unknown element, attribute or value is an error
 //! naming the element, the attribute, the value and the position — and about the order of a

@@ -51,6 +51,8 @@ pub enum AvatarCommand {
         #[command(flatten)]
         common: CommonArg,
     },
+    /// Turn a humanoid glTF (.glb) into a signing avatar folder.
+    Import(crate::avatar_import_cmd::ImportArgs),
 }
 
 /// `--common FILE`.
@@ -117,6 +119,7 @@ pub fn run(cmd: AvatarCommand) -> anyhow::Result<ExitCode> {
             eprintln!("wrote {} ({} bytes)", out.display(), glb.len());
             Ok(ExitCode::SUCCESS)
         }
+        AvatarCommand::Import(args) => crate::avatar_import_cmd::run(args),
     }
 }
 

@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 
 mod animate_cmd;
 mod avatar_cmd;
+mod avatar_import_cmd;
 mod bench_cmd;
 mod serve;
 mod sigml_cmd;

@@ -127,7 +127,7 @@ async fn grpc_stream_burst_and_paced() {
     let kinds: Vec<(i32, u32)> = marks.iter().map(|m| (m.0, m.1)).collect();
     let (s, e) = (v1::sign_mark::Kind::Start as i32, v1::sign_mark::Kind::End as i32);
     assert_eq!(kinds, [(s, 0), (e, 0), (s, 1), (e, 1), (s, 2), (e, 2)]);
-    assert_eq!(marks[2].2, "SIGN1");
+    assert_eq!(marks[2].2, "sign1");
     let Event::End(end) = &events.last().unwrap().1 else { panic!("no end") };
     assert_eq!(end.reason, v1::end::Reason::Completed as i32);
     assert_eq!(end.frames_sent as usize, frames);
@@ -148,7 +148,10 @@ async fn grpc_stream_burst_and_paced() {
         assert_eq!(first_index, 0);
         assert!(first_at - started < Duration::from_millis(500));
         let n = times.len();
-        assert_eq!(n, 50, "speed {speed}: no frame skipped for a client that keeps up");
+        let Some(Event::ClipStart(cs)) = events.iter().map(|(_, e)| e).find(|e| matches!(e, Event::ClipStart(_))).cloned() else {
+            panic!("no clip start")
+        };
+        assert_eq!(n, cs.frame_count as usize, "speed {speed}: no frame skipped for a client that keeps up");
         for &(i, at) in &times {
             let due = Duration::from_secs_f64(i as f64 / (25.0 * speed as f64));
             let late = (at - first_at).as_secs_f64() - due.as_secs_f64();
@@ -174,34 +177,49 @@ async fn grpc_session_commands() {
     .unwrap();
     let mut events = c.session(tokio_stream::wrappers::ReceiverStream::new(rx)).await.unwrap().into_inner();
     assert!(matches!(next(&mut events).await, Event::Header(_)));
-    tx.send(cmd(C::Enqueue(v1::Enqueue { sigml: sigml(4) }))).await.unwrap();
-    let mut saw_clip = false;
+    tx.send(cmd(C::Enqueue(v1::Enqueue { sigml: sigml(6) }))).await.unwrap();
+    let mut clip = None;
     let mut last_index = 0;
-    // Play about 0.4 s, then pause.
-    while last_index < 10 {
+    let mut open = std::collections::BTreeSet::new();
+    let (start_kind, end_kind) = (v1::sign_mark::Kind::Start as i32, v1::sign_mark::Kind::End as i32);
+    // Play a few frames, then pause.
+    while last_index < 5 {
         match next(&mut events).await {
-            Event::ClipStart(cs) => {
-                saw_clip = true;
-                assert_eq!(cs.signs.len(), 4);
-            }
+            Event::ClipStart(cs) => clip = Some(cs),
             Event::Frames(b) => last_index = b.frames.last().unwrap().index,
+            Event::Sign(m) if m.kind == start_kind => {
+                open.insert(m.sign);
+            }
+            Event::Sign(m) => {
+                open.remove(&m.sign);
+            }
             _ => {}
         }
     }
-    assert!(saw_clip);
+    let clip = clip.unwrap();
+    assert_eq!(clip.signs.len(), 6);
     tx.send(cmd(C::Pause(v1::Pause {}))).await.unwrap();
     let mut state = None;
     while state.is_none() {
-        if let Event::State(s) = next(&mut events).await {
-            state = Some(s);
+        match next(&mut events).await {
+            Event::State(s) => state = Some(s),
+            Event::Sign(m) if m.kind == start_kind => {
+                open.insert(m.sign);
+            }
+            Event::Sign(m) => {
+                open.remove(&m.sign);
+            }
+            _ => {}
         }
     }
     assert!(state.unwrap().paused);
     // Nothing plays while paused.
     let quiet = tokio::time::timeout(Duration::from_millis(300), events.message()).await;
     assert!(quiet.is_err(), "event while paused: {quiet:?}");
-    // Seek to 3 s and resume: the next frame is frame 75, and sign 3 starts.
-    tx.send(cmd(C::Seek(v1::Seek { time: 3.0 }))).await.unwrap();
+    // Seek into sign 3 and resume: frames go on from there, the open sign ends and sign 3
+    // starts.
+    let target = clip.signs[3].start + 0.01;
+    tx.send(cmd(C::Seek(v1::Seek { time: target }))).await.unwrap();
     tx.send(cmd(C::Resume(v1::Resume {}))).await.unwrap();
     let mut first_after = None;
     let mut marks = Vec::new();
@@ -212,9 +230,10 @@ async fn grpc_session_commands() {
             _ => {}
         }
     }
-    assert_eq!(first_after, Some(75));
-    // The sign that was playing ends at the seek; the one at the new position starts.
-    assert_eq!(marks, [(v1::sign_mark::Kind::End as i32, 0), (v1::sign_mark::Kind::Start as i32, 3)]);
+    assert_eq!(first_after, Some((target * 25.0 - 1e-3).ceil() as u32));
+    let mut expected: Vec<(i32, u32)> = open.iter().map(|&s| (end_kind, s)).collect();
+    expected.push((start_kind, 3));
+    assert_eq!(marks, expected);
     // A bad enqueue is reported in the stream; the session carries on.
     tx.send(cmd(C::Enqueue(v1::Enqueue { sigml: "<sigml><oops></sigml>".into() }))).await.unwrap();
     let mut err = None;
@@ -270,11 +289,15 @@ async fn websocket_json_and_protobuf() {
     ws.send(Message::Text(start.to_string().into())).await.unwrap();
     let mut kinds = Vec::new();
     let mut frames = 0;
+    let mut frame_count = 0;
     while let Some(msg) = ws.next().await {
         match msg.unwrap() {
             Message::Text(t) => {
                 let v: serde_json::Value = serde_json::from_str(t.as_str()).unwrap();
                 let kind = v.as_object().unwrap().keys().next().unwrap().clone();
+                if kind == "clip_start" {
+                    frame_count = v["clip_start"]["frame_count"].as_u64().unwrap();
+                }
                 if kind == "frames" {
                     for f in v["frames"]["frames"].as_array().unwrap() {
                         // Packed rotations are exact in a JSON number (< 2^50).
@@ -294,7 +317,7 @@ async fn websocket_json_and_protobuf() {
     assert_eq!(kinds.first().map(String::as_str), Some("header"));
     assert_eq!(kinds.get(1).map(String::as_str), Some("clip_start"));
     assert_eq!(kinds.last().map(String::as_str), Some("end"));
-    assert_eq!(frames, 50);
+    assert_eq!(frames, frame_count);
 
     // Binary protobuf with the subprotocol; a bad first command gets an error event and a close.
     let mut ws = ws_connect(&server, true).await;
@@ -320,16 +343,19 @@ async fn websocket_json_and_protobuf() {
     };
     ws.send(Message::Binary(start.encode_to_vec().into())).await.unwrap();
     let mut frames = 0;
+    let mut frame_count = 0;
     let mut ended = false;
     while let Some(Ok(Message::Binary(b))) = ws.next().await {
         match v1::StreamEvent::decode(b).unwrap().event.unwrap() {
+            Event::ClipStart(cs) => frame_count = cs.frame_count as usize,
             Event::Frames(batch) => frames += batch.frames.len(),
             Event::End(_) => ended = true,
             _ => {}
         }
     }
     assert!(ended);
-    assert_eq!(frames, 25);
+    assert!(frame_count > 1);
+    assert_eq!(frames, frame_count);
 }
 
 /// A client that stops reading gets `lagging` (and, with on_lag=end, the end of its stream)
@@ -337,14 +363,14 @@ async fn websocket_json_and_protobuf() {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn stalled_client_lags_alone() {
     let Some(dir) = avatar_dir("stalled_client", &["anna"]) else { return };
-    let server = Server::start(&dir, &[]);
+    let server = Server::start(&dir, &["--max-signs", "1000"]);
     // A tiny receive window so the server's socket fills quickly.
     let sock = tokio::net::TcpSocket::new_v4().unwrap();
     sock.set_recv_buffer_size(2048).unwrap();
     let tcp = sock.connect(server.http).await.unwrap();
     let (mut stalled, _) = tokio_tungstenite::client_async(server.ws_url(), tcp).await.unwrap();
-    let start = serde_json::json!({"start": {"avatar": "anna", "sigml": sigml(100), "close_when_idle": true,
-        "options": {"mode": 0, "fps": 25, "speed": 16, "on_lag": 1}}});
+    let start = serde_json::json!({"start": {"avatar": "anna", "sigml": sigml(600), "close_when_idle": true,
+        "options": {"mode": 0, "fps": 240, "speed": 16, "on_lag": 1}}});
     stalled.send(Message::Text(start.to_string().into())).await.unwrap();
 
     // Meanwhile a healthy client streams in paced mode and stays on time.
@@ -356,10 +382,25 @@ async fn stalled_client_lags_alone() {
     let Some((_, Event::End(end))) = events.last() else { panic!("no end") };
     assert_eq!(end.reason, v1::end::Reason::Completed as i32);
     // Frames are only dropped when the server itself wakes a frame late (a loaded machine).
-    assert_eq!(frames as u64 + end.frames_skipped, 50);
-    assert!(frames >= 45, "healthy stream got {frames} of 50 frames");
-    assert!(elapsed < Duration::from_millis(2600), "healthy stream took {elapsed:?}");
+    let Some(Event::ClipStart(cs)) = events.iter().map(|(_, e)| e).find(|e| matches!(e, Event::ClipStart(_))).cloned() else {
+        panic!("no clip start")
+    };
+    let total = cs.frame_count as u64;
+    assert_eq!(frames as u64 + end.frames_skipped, total);
+    assert!(frames as u64 >= total * 9 / 10, "healthy stream got {frames} of {total} frames");
+    assert!(elapsed.as_secs_f32() < cs.duration + 1.0, "healthy stream took {elapsed:?} for {} s", cs.duration);
 
+    // Wait until the server has noticed the stall: the kernel's socket buffers (up to 4 MB)
+    // fill first, then the stream's queue.
+    let deadline = Instant::now() + Duration::from_secs(40);
+    loop {
+        let (_, metrics) = http("GET", server.http, "/metrics", &[], b"");
+        if metrics.lines().any(|l| l.starts_with("signcast_lagging_total ") && l != "signcast_lagging_total 0") {
+            break;
+        }
+        assert!(Instant::now() < deadline, "the stalled client was never seen lagging");
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
     // Now read the stalled one: it was told it lagged and its stream ended for it.
     let mut lagging = false;
     let mut reason = None;

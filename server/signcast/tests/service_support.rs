@@ -100,12 +100,12 @@ impl Drop for Server {
     }
 }
 
-/// A SiGML document of `n` HNS signs (glosses SIGN0, SIGN1, …) in the `hamnosys_manual` form.
+/// A SiGML document of `n` HNS signs (glosses sign0, sign1, …) in the `hamnosys_manual` form.
 pub fn sigml(n: usize) -> String {
     let mut s = String::from("<sigml>\n");
     for i in 0..n {
         s.push_str(&format!(
-            "<hns_sign gloss=\"SIGN{i}\"><hamnosys_manual><hamflathand/><hamextfingeru/><hampalml/><hamshoulders/><hammoveo/></hamnosys_manual></hns_sign>\n"
+            "<hns_sign gloss=\"sign{i}\"><hamnosys_manual><hamflathand/><hamextfingeru/><hampalml/><hamshoulders/><hammoveo/></hamnosys_manual></hns_sign>\n"
         ));
     }
     s.push_str("</sigml>\n");

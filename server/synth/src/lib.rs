@@ -26,6 +26,7 @@ pub mod handshape;
 pub mod ik;
 pub mod location;
 pub mod motion;
+pub mod nonmanual;
 pub mod orientation;
 pub mod posture;
 pub mod sequence;
@@ -218,7 +219,7 @@ impl Rig {
 pub fn synthesize(doc: &Document, avatar: &Avatar, options: &Options) -> Result<Synthesis, SynthError> {
     let rig = Rig::new(&avatar.asd, &avatar.config)?;
     let mut out = synthesize_with(doc, &rig, options);
-    out.clip.morphs = zero_morphs(&avatar.cas_morph_ids());
+    nonmanual::apply(&mut out.clip, doc, avatar, &out.failures);
     Ok(out)
 }
 

@@ -218,6 +218,17 @@ fn single_body_target(
         if let Some(t) = torso_touch(sk, rest, site, col) {
             return t;
         }
+        let head_site = match site {
+            BodySite::Headtop => Some("S-headtop-C"),
+            BodySite::Head => Some("S-forehead-C"),
+            _ => None,
+        };
+        if let Some(p) = head_site.and_then(|n| sk.site_world(rest, n)) {
+            return Target {
+                point: p,
+                hand_point: HandPoint::Default,
+            };
+        }
     }
     use BodySite::*;
     let y = match site {

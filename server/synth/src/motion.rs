@@ -574,7 +574,8 @@ impl Planner<'_> {
         if let Some(second) = c.second_axis {
             axis = (axis + self.dir(second.code())).normalize_or_zero();
         }
-        let radius = self.space.move_size
+        // Animgen's circle radii are 5 % above the straight move size.
+        let radius = 1.05 * self.space.move_size
             * match c.size {
                 Some(Size::Small) => self.geometry.circle_small,
                 Some(Size::Big) => self.geometry.circle_big,
@@ -582,9 +583,19 @@ impl Planner<'_> {
             };
         // The hand starts at the clock position `start` of the circle (default: the top as seen
         // along the axis); the centre lies the other way.
-        let start_code = c.start.map_or(Vec3::Y, palm_code);
-        let start_code = if self.mirror { orientation::mirror(start_code) } else { start_code };
-        let start_dir = perpendicular(axis, orientation::compass(axis) * start_code);
+        // Without a start clock Animgen starts on the side towards the other hand (+X for the
+        // dominant hand), or on the near side for a circle about the left/right axis.
+        let start_dir = match c.start {
+            Some(code) => {
+                let v = palm_code(code);
+                let v = if self.mirror { orientation::mirror(v) } else { v };
+                perpendicular(axis, orientation::compass(axis) * v)
+            }
+            None => {
+                let toward = if self.mirror { Vec3::NEG_X } else { Vec3::X };
+                if axis.x.abs() > 0.9 { perpendicular(axis, Vec3::NEG_Z) } else { perpendicular(axis, toward) }
+            }
+        };
         let turns = 1.0 + f32::from(c.clockplus as u8) + f32::from(c.second_clockplus as u8);
         let mut angle = TAU * turns;
         if let (Some(s), Some(e)) = (c.start, c.end) {

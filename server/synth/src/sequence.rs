@@ -256,7 +256,8 @@ fn plan_manual(rig: &Rig, m: &Manual, start: f32, prev: &[HandPose; 2]) -> Resul
             from: prev[h].clone(),
             to: target,
             path: Path::Line,
-            profile: Profile::Lax,
+            // A sign that is only a posture moves there as a targetted move.
+            profile: if has_motion { Profile::Lax } else { Profile::Targetted },
         }));
         if h == 1 && !nd_active {
             continue;

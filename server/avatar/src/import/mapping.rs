@@ -310,11 +310,7 @@ mod tests {
             Mapping::Vrm1.source_name("LTH2").as_deref(),
             Some("leftThumbProximal")
         );
-        assert_eq!(
-            Mapping::Vrm1.source_name("RLF1"),
-            None,
-            "not an ARP joint"
-        );
+        assert_eq!(Mapping::Vrm1.source_name("RLF1"), None, "not an ARP joint");
         assert_eq!(Mapping::Vrm1.source_name("LMC3"), None);
         assert_eq!(
             Mapping::Vrm0.source_name("REYE").as_deref(),

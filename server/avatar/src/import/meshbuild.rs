@@ -140,20 +140,17 @@ pub fn build(
         normal: Vec3,
         uv: Vec2,
         links: Vec<(usize, f32)>,
-        prim: usize,
-        index: usize,
     }
     let mut gl: Vec<GlVertex> = Vec::new();
     let mut tris: Vec<([u32; 3], Part)> = Vec::new();
-    for (pi, prim) in source.primitives.iter().enumerate() {
+    for prim in &source.primitives {
         let base = gl.len() as u32;
         let part = Part::of_mesh(&prim.mesh);
-        for (v, ((pos, normal), (uv, links))) in prim
+        for ((pos, normal), (uv, links)) in prim
             .positions
             .iter()
             .zip(&prim.normals)
             .zip(prim.uvs.iter().zip(&prim.links))
-            .enumerate()
         {
             // Links to ARP bones: merged per bone, strongest 4 kept, renormalised.
             let mut merged: Vec<(usize, f32)> = Vec::new();
@@ -175,8 +172,6 @@ pub fn build(
                 normal: *normal,
                 uv: Vec2::new(uv.x, 1.0 - uv.y),
                 links: merged,
-                prim: pi,
-                index: v,
             });
         }
         for t in &prim.triangles {
@@ -290,19 +285,31 @@ pub fn build(
         .inverse();
     let mut order: Vec<(String, String)> = Vec::new();
     let mut dropped: Vec<String> = Vec::new();
+    // A target already named in ARP style wins over one mapped to the same name (the default
+    // avatar has both `jawd` and ARKit's `jawOpen`).
+    for native_pass in [true, false] {
+        for prim in &source.primitives {
+            for (name, _) in &prim.morphs {
+                match morph_name(name) {
+                    Some(arp) => {
+                        if (arp == *name) == native_pass && !order.iter().any(|(a, _)| *a == arp) {
+                            order.push((arp, name.clone()));
+                        }
+                    }
+                    None => {
+                        if native_pass && !dropped.contains(name) {
+                            dropped.push(name.clone());
+                        }
+                    }
+                }
+            }
+        }
+    }
+    // Targets that lost to a native one are reported as dropped too.
     for prim in &source.primitives {
         for (name, _) in &prim.morphs {
-            match morph_name(name) {
-                Some(arp) => {
-                    if !order.iter().any(|(a, _)| *a == arp) {
-                        order.push((arp, name.clone()));
-                    }
-                }
-                None => {
-                    if !dropped.contains(name) {
-                        dropped.push(name.clone());
-                    }
-                }
+            if !order.iter().any(|(_, s)| s == name) && !dropped.contains(name) {
+                dropped.push(name.clone());
             }
         }
     }

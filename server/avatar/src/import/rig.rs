@@ -193,12 +193,10 @@ pub fn build(
             .get(i)
             .map_or(Vec3::ZERO, |n| n.world.w_axis.truncate())
     };
-    let root_node = *found
-        .get("ROOT")
-        .ok_or_else(|| ImportError::MissingBones {
-            mapping: mapping.name(),
-            bones: "ROOT".into(),
-        })?;
+    let root_node = *found.get("ROOT").ok_or_else(|| ImportError::MissingBones {
+        mapping: mapping.name(),
+        bones: "ROOT".into(),
+    })?;
     let origin = node_pos(root_node);
     let present: Vec<&'static str> = ARP_JOINTS
         .iter()
@@ -258,11 +256,7 @@ pub fn build(
             "SPI1" | "SPI2" | "SPI3" | "NEC1" => {
                 let chain = ["SPI1", "SPI2", "SPI3", "NEC1", "HEAD"];
                 let at = chain.iter().position(|c| c == arp).unwrap_or(0);
-                let next: Vec<String> = chain
-                    .iter()
-                    .skip(at + 1)
-                    .map(|c| c.to_string())
-                    .collect();
+                let next: Vec<String> = chain.iter().skip(at + 1).map(|c| c.to_string()).collect();
                 let to = first(&next).unwrap_or(p + Vec3::Y * 0.1);
                 (frame_xz(to - p, Vec3::Z), (to - p).length())
             }

@@ -49,7 +49,10 @@ impl Caster<'_> {
     }
 
     fn has(&self, parts: &[Part]) -> bool {
-        self.surface.triangles.iter().any(|(_, p)| parts.contains(p))
+        self.surface
+            .triangles
+            .iter()
+            .any(|(_, p)| parts.contains(p))
     }
 
     /// Nearest hit along the ray (two-sided Möller–Trumbore), distance and point.
@@ -205,12 +208,13 @@ struct Profile {
 /// Computes all sites the rig supports (those of bones it lacks are left out).
 pub fn compute(rig: &Rig, surface: &Surface) -> Vec<SitePoint> {
     let c = Caster { surface };
-    let mut out: Vec<SitePoint> = Vec::new();
+    // Shared by the helper closures below, hence a RefCell.
+    let out: std::cell::RefCell<Vec<SitePoint>> = std::cell::RefCell::new(Vec::new());
     let idx = |n: &str| rig.index(n);
     let pos = |n: &str| rig.bone(n).map(|b| b.position);
-    let mut push = |name: String, owner: Option<usize>, p: Vec3| {
+    let push = |name: String, owner: Option<usize>, p: Vec3| {
         if let Some(owner) = owner {
-            out.push(SitePoint {
+            out.borrow_mut().push(SitePoint {
                 name,
                 owner,
                 position: p,
@@ -221,7 +225,7 @@ pub fn compute(rig: &Rig, surface: &Surface) -> Vec<SitePoint> {
     // ---- Torso (ROOT) ----
     let root = idx("ROOT");
     let (Some(lupa), Some(rupa)) = (pos("LUPA"), pos("RUPA")) else {
-        return out;
+        return out.into_inner();
     };
     let y_s = (lupa.y + rupa.y) / 2.0;
     let half = (lupa.x - rupa.x) / 2.0;
@@ -287,7 +291,7 @@ pub fn compute(rig: &Rig, surface: &Surface) -> Vec<SitePoint> {
         };
         let prof = profile(&c, e, sep, front);
         let y = |k: f32| e.y + k * sep;
-        let mut face = |name: &str, x: f32, yy: f32, parts: &[Part]| {
+        let face = |name: &str, x: f32, yy: f32, parts: &[Part]| {
             let p = from_front(x, yy, parts);
             push(format!("S-{name}"), head, p);
         };
@@ -309,13 +313,28 @@ pub fn compute(rig: &Rig, surface: &Surface) -> Vec<SitePoint> {
             face(&format!("innerorbit-{n}"), sx * 0.28, eye.y, both);
             face(&format!("outerorbit-{n}"), sx * 0.73, eye.y, both);
             face(&format!("nose-{n}"), sx * 0.23, prof.nose, BODY);
-            face(&format!("nostrils-{n}"), sx * 0.11, prof.nose - 0.15 * sep, BODY);
-            face(&format!("cheek-{n}"), sx * 0.71, prof.nose - 0.06 * sep, BODY);
+            face(
+                &format!("nostrils-{n}"),
+                sx * 0.11,
+                prof.nose - 0.15 * sep,
+                BODY,
+            );
+            face(
+                &format!("cheek-{n}"),
+                sx * 0.71,
+                prof.nose - 0.06 * sep,
+                BODY,
+            );
             face(&format!("cheekbone-{n}"), sx * 0.8, y(-0.28), BODY);
             face(&format!("lips-{n}"), sx * 0.38, prof.stomion, BODY);
             face(&format!("upperlip-{n}"), sx * 0.22, prof.upper_lip, BODY);
             face(&format!("lowerlip-{n}"), sx * 0.22, prof.lower_lip, BODY);
-            face(&format!("chin-{n}"), sx * 0.37, prof.chin + 0.04 * sep, BODY);
+            face(
+                &format!("chin-{n}"),
+                sx * 0.37,
+                prof.chin + 0.04 * sep,
+                BODY,
+            );
             // The eyeball: a ray forward from the eye centre onto the eye mesh.
             let on_eye = c.cast_or(eye, Vec3::Z, &[Part::Eyes], eye + Vec3::Z * 0.4 * sep);
             push(format!("S-eyes-{n}"), head, on_eye);
@@ -329,8 +348,18 @@ pub fn compute(rig: &Rig, surface: &Surface) -> Vec<SitePoint> {
         face("chinhollow-C", 0.0, prof.sulcus, BODY);
         face("chin-C", 0.0, prof.chin, BODY);
         face("teeth-C", 0.0, prof.stomion, &[Part::Teeth]);
-        face("upperteeth-C", 0.0, prof.stomion + 0.07 * sep, &[Part::Teeth]);
-        face("lowerteeth-C", 0.0, prof.stomion - 0.05 * sep, &[Part::Teeth]);
+        face(
+            "upperteeth-C",
+            0.0,
+            prof.stomion + 0.07 * sep,
+            &[Part::Teeth],
+        );
+        face(
+            "lowerteeth-C",
+            0.0,
+            prof.stomion - 0.05 * sep,
+            &[Part::Teeth],
+        );
         face("tongue-C", 0.0, prof.stomion - 0.02 * sep, &[Part::Tongue]);
         // Below the chin: from inside the jaw, down (and down-forward for its extent).
         let jaw = Vec3::new(e.x, prof.chin, prof.chin_z - 0.5 * sep);
@@ -338,10 +367,13 @@ pub fn compute(rig: &Rig, surface: &Surface) -> Vec<SitePoint> {
         push("S-underchin-C".into(), head, p);
         let p = c.cast_or(jaw, Vec3::new(0.0, -1.0, 0.6), BODY, jaw);
         push("S-chinextent-C".into(), head, p);
-        // From the head's axis outwards.
+        // Round the head's axis.
         let axis = |k: f32| Vec3::new(e.x, y(k), za);
-        let mut radial = |name: &str, o: Vec3, d: Vec3| {
-            let p = c.cast_or(o, d, BODY, o + d.normalize_or_zero() * sep);
+        // From outside, towards the axis: the outermost surface (the ear rather than the
+        // head behind it, the skin rather than the inside of the mouth).
+        let radial = |name: &str, o: Vec3, d: Vec3| {
+            let d = d.normalize_or_zero();
+            let p = c.cast_or(o + d * 0.3, -d, BODY, o + d * sep);
             push(format!("S-{name}"), head, p);
         };
         radial("headtop-C", axis(0.0), Vec3::Y);
@@ -373,7 +405,7 @@ pub fn compute(rig: &Rig, surface: &Surface) -> Vec<SitePoint> {
             );
         }
         radial("skullback-C", axis(0.29), -Vec3::Z);
-        radial("necktopback-C", Vec3::new(e.x, hj.y, hj.z), -Vec3::Z);
+        radial("necktopback-C", Vec3::new(e.x, y(-1.6), hj.z), -Vec3::Z);
     }
 
     // ---- Arms, hands, fingers ----
@@ -401,7 +433,10 @@ pub fn compute(rig: &Rig, surface: &Surface) -> Vec<SitePoint> {
         }
         // Forearm and wrist: F = +z (thumb side), B = −z, I = palmar (left −y, right +y).
         let palmar = if left { -Vec3::Y } else { Vec3::Y };
-        for (bone, stations) in [("LRA", &[("E", 0.0f32), ("L", 0.5)][..]), ("WRI", &[("W", 0.0)][..])] {
+        for (bone, stations) in [
+            ("LRA", &[("E", 0.0f32), ("L", 0.5)][..]),
+            ("WRI", &[("W", 0.0)][..]),
+        ] {
             let Some(bn) = b(bone) else { continue };
             let dirs = [palmar, -palmar, Vec3::Z, -Vec3::Z].map(|d| bn.rotation * d);
             for (level, t) in stations {
@@ -459,7 +494,7 @@ pub fn compute(rig: &Rig, surface: &Surface) -> Vec<SitePoint> {
             }
         }
     }
-    out
+    out.into_inner()
 }
 
 /// The midline profile of the face: z of the front surface every millimetre below the eyes,
@@ -508,7 +543,7 @@ fn profile(c: &Caster<'_>, e: Vec3, sep: f32, front: f32) -> Profile {
     };
     // Extrema after the nose tip: (index, is_max).
     let mut ext: Vec<(usize, bool)> = Vec::new();
-    let min_drop = 0.0005;
+    let min_drop = 0.0002;
     let mut looking_for_max = false;
     let mut cand = nose_i;
     for i in nose_i + 1..z.len() {
@@ -529,23 +564,44 @@ fn profile(c: &Caster<'_>, e: Vec3, sep: f32, front: f32) -> Profile {
         }
     }
     // Expected: min (below nose), max (upper lip), min (stomion), max (lower lip),
-    // min (sulcus), max (chin).
+    // min (sulcus), max (chin). What is not found keeps its typical distance from the last
+    // landmark that was.
     let ys: Vec<f32> = ext.iter().map(|(i, _)| samples[*i].0).collect();
-    if ext.len() < 6 || !ext[1].1 || !ext[5].1 {
-        let mut p = typical;
-        p.nose = samples[nose_i].0;
-        return p;
-    }
-    let chin_z = samples[ext[5].0].1;
-    let p = Profile {
-        nose: samples[nose_i].0,
-        upper_lip: ys[1],
-        stomion: ys[2],
-        lower_lip: ys[3],
-        sulcus: ys[4],
-        chin: ys[5],
-        chin_z,
+    let nose = samples[nose_i].0;
+    let mut p = typical;
+    p.nose = nose;
+    let shift = nose - typical.nose;
+    p.upper_lip += shift;
+    p.stomion += shift;
+    p.lower_lip += shift;
+    p.sulcus += shift;
+    p.chin += shift;
+    let pattern_ok = |n: usize| {
+        ext.len() >= n
+            && ext
+                .iter()
+                .take(n)
+                .enumerate()
+                .all(|(k, e)| e.1 == (k % 2 == 1))
     };
+    if pattern_ok(4) {
+        let d = ys[3] - p.lower_lip;
+        p.upper_lip = ys[1];
+        p.stomion = ys[2];
+        p.lower_lip = ys[3];
+        p.sulcus += d;
+        p.chin += d;
+    }
+    if pattern_ok(6) {
+        p.sulcus = ys[4];
+        p.chin = ys[5];
+        p.chin_z = samples[ext[5].0].1;
+    } else if let Some(s) = samples
+        .iter()
+        .min_by(|a, b| (a.0 - p.chin).abs().total_cmp(&(b.0 - p.chin).abs()))
+    {
+        p.chin_z = s.1;
+    }
     // Sanity: the chin within 2 eye separations below the eyes, lips below the nose.
     if p.chin < e.y - 2.0 * sep || p.upper_lip > p.nose {
         return typical;
@@ -560,7 +616,10 @@ mod tests {
     #[test]
     fn closest_point_on_triangle_regions() {
         let (a, b, c) = (Vec3::ZERO, Vec3::X, Vec3::Y);
-        assert_eq!(closest_on_triangle(Vec3::new(0.2, 0.2, 1.0), a, b, c), Vec3::new(0.2, 0.2, 0.0));
+        assert_eq!(
+            closest_on_triangle(Vec3::new(0.2, 0.2, 1.0), a, b, c),
+            Vec3::new(0.2, 0.2, 0.0)
+        );
         assert_eq!(closest_on_triangle(Vec3::new(-1.0, -1.0, 0.0), a, b, c), a);
         assert_eq!(closest_on_triangle(Vec3::new(2.0, -0.5, 0.0), a, b, c), b);
         let edge = closest_on_triangle(Vec3::new(1.0, 1.0, 0.0), a, b, c);

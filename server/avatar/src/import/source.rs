@@ -115,7 +115,11 @@ pub fn read(bytes: &[u8]) -> Result<Source, ImportError> {
             .and_then(|raw| serde_json::from_str::<serde_json::Value>(raw.get()).ok())
             .and_then(|v| {
                 let t = v.get("tail")?.as_array()?;
-                let c: Vec<f32> = t.iter().filter_map(|x| x.as_f64()).map(|x| x as f32).collect();
+                let c: Vec<f32> = t
+                    .iter()
+                    .filter_map(|x| x.as_f64())
+                    .map(|x| x as f32)
+                    .collect();
                 (c.len() == 3).then(|| Vec3::new(c[0], c[1], c[2]))
             });
         out.nodes.push(SourceNode {
@@ -123,7 +127,11 @@ pub fn read(bytes: &[u8]) -> Result<Source, ImportError> {
                 .name()
                 .map_or_else(|| format!("node{}", n.index()), str::to_string),
             parent: parent.get(n.index()).copied().flatten(),
-            world: world.get(n.index()).copied().flatten().unwrap_or(Mat4::IDENTITY),
+            world: world
+                .get(n.index())
+                .copied()
+                .flatten()
+                .unwrap_or(Mat4::IDENTITY),
             tail,
         });
     }
@@ -135,7 +143,8 @@ pub fn read(bytes: &[u8]) -> Result<Source, ImportError> {
         };
         let mesh_name = mesh.name().unwrap_or("mesh").to_string();
         let Some(skin) = skin else {
-            out.warnings.push(format!("mesh {mesh_name}: no skin, skipped"));
+            out.warnings
+                .push(format!("mesh {mesh_name}: no skin, skipped"));
             continue;
         };
         let joints: Vec<usize> = skin.joints().map(|j| j.index()).collect();
@@ -199,7 +208,9 @@ pub fn read(bytes: &[u8]) -> Result<Source, ImportError> {
                     let idx: Vec<u32> = it.into_u32().collect();
                     idx.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
                 }
-                None => (0..n as u32 / 3).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect(),
+                None => (0..n as u32 / 3)
+                    .map(|t| [3 * t, 3 * t + 1, 3 * t + 2])
+                    .collect(),
             };
             if let Some(bad) = triangles.iter().flatten().find(|&&i| i as usize >= n) {
                 return Err(ImportError::Malformed(format!(
@@ -219,7 +230,8 @@ pub fn read(bytes: &[u8]) -> Result<Source, ImportError> {
                     if w <= 0.0 {
                         continue;
                     }
-                    let (Some(&node), Some(sm)) = (joints.get(*j as usize), skin_mats.get(*j as usize))
+                    let (Some(&node), Some(sm)) =
+                        (joints.get(*j as usize), skin_mats.get(*j as usize))
                     else {
                         return Err(ImportError::Malformed(format!(
                             "{label} vertex {v}: joint {j} not in the skin's {} joints",
@@ -284,18 +296,16 @@ pub fn read(bytes: &[u8]) -> Result<Source, ImportError> {
         .find_map(|m| m.pbr_metallic_roughness().base_color_texture())
         .map(|t| t.texture().source())
         .or_else(|| doc.images().next());
-    if let Some(img) = image {
-        if let gltf::image::Source::View { view, mime_type } = img.source() {
-            if mime_type == "image/png" {
-                if let Some(data) = buffer(view.buffer()) {
-                    out.texture_png = data
-                        .get(view.offset()..view.offset() + view.length())
-                        .map(<[u8]>::to_vec);
-                }
-            } else {
-                out.warnings
-                    .push(format!("texture is {mime_type}, only PNG is imported"));
-            }
+    if let Some(img) = image
+        && let gltf::image::Source::View { view, mime_type } = img.source()
+    {
+        if mime_type != "image/png" {
+            out.warnings
+                .push(format!("texture is {mime_type}, only PNG is imported"));
+        } else if let Some(data) = buffer(view.buffer()) {
+            out.texture_png = data
+                .get(view.offset()..view.offset() + view.length())
+                .map(<[u8]>::to_vec);
         }
     }
     out.vrm_bones = vrm_bones(bytes);
@@ -312,8 +322,7 @@ fn vrm_bones(bytes: &[u8]) -> HashMap<String, usize> {
         if bytes.get(16..20)? != b"JSON" {
             return None;
         }
-        serde_json::from_slice::<serde_json::Value>(bytes.get(20..20usize.checked_add(len)?)?)
-            .ok()
+        serde_json::from_slice::<serde_json::Value>(bytes.get(20..20usize.checked_add(len)?)?).ok()
     })();
     let Some(ext) = json.as_ref().and_then(|j| j.get("extensions")) else {
         return out;

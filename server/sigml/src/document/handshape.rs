@@ -70,6 +70,140 @@ pub struct HandConfig {
     pub approx_palmor: bool,
 }
 
+impl HandConfig {
+    /// Whether no attribute is given.
+    pub fn is_empty(&self) -> bool {
+        *self == Self::default()
+    }
+
+    /// Lay `other` over this configuration: every attribute `other` gives replaces this
+    /// one's; flags set in either stay set. This is how several `handconfig`s form one
+    /// configuration (sigml.md §3.1; valid SiGML never gives conflicting values).
+    pub fn overlay(&mut self, other: &HandConfig) {
+        if other.bodypart.is_some() {
+            self.bodypart.clone_from(&other.bodypart);
+        }
+        if other.side.is_some() {
+            self.side.clone_from(&other.side);
+        }
+        if other.handshape.is_some() {
+            self.handshape.clone_from(&other.handshape);
+        }
+        if other.second_handshape.is_some() {
+            self.second_handshape.clone_from(&other.second_handshape);
+        }
+        if other.splay.is_some() {
+            self.splay.clone_from(&other.splay);
+        }
+        if other.mainbend.is_some() {
+            self.mainbend.clone_from(&other.mainbend);
+        }
+        if other.second_mainbend.is_some() {
+            self.second_mainbend.clone_from(&other.second_mainbend);
+        }
+        if other.thumbpos.is_some() {
+            self.thumbpos.clone_from(&other.thumbpos);
+        }
+        if other.second_thumbpos.is_some() {
+            self.second_thumbpos.clone_from(&other.second_thumbpos);
+        }
+        if other.ceeopening.is_some() {
+            self.ceeopening.clone_from(&other.ceeopening);
+        }
+        if other.second_ceeopening.is_some() {
+            self.second_ceeopening.clone_from(&other.second_ceeopening);
+        }
+        if other.specialfingers.is_some() {
+            self.specialfingers.clone_from(&other.specialfingers);
+        }
+        if other.exempteddigits.is_some() {
+            self.exempteddigits.clone_from(&other.exempteddigits);
+        }
+        if other.contactpair.is_some() {
+            self.contactpair.clone_from(&other.contactpair);
+        }
+        if other.contactkind.is_some() {
+            self.contactkind.clone_from(&other.contactkind);
+        }
+        if other.second_contactpair.is_some() {
+            self.second_contactpair
+                .clone_from(&other.second_contactpair);
+        }
+        if other.second_contactkind.is_some() {
+            self.second_contactkind
+                .clone_from(&other.second_contactkind);
+        }
+        if other.thumbbetween.is_some() {
+            self.thumbbetween.clone_from(&other.thumbbetween);
+        }
+        if other.thumbcontact.is_some() {
+            self.thumbcontact.clone_from(&other.thumbcontact);
+        }
+        if other.opposedfinger.is_some() {
+            self.opposedfinger.clone_from(&other.opposedfinger);
+        }
+        if other.successivefingers.is_some() {
+            self.successivefingers.clone_from(&other.successivefingers);
+        }
+        if other.extfidir.is_some() {
+            self.extfidir.clone_from(&other.extfidir);
+        }
+        if other.second_extfidir.is_some() {
+            self.second_extfidir.clone_from(&other.second_extfidir);
+        }
+        if other.palmor.is_some() {
+            self.palmor.clone_from(&other.palmor);
+        }
+        if other.second_palmor.is_some() {
+            self.second_palmor.clone_from(&other.second_palmor);
+        }
+        for (mine, theirs) in self.bend.iter_mut().zip(&other.bend) {
+            if theirs.is_some() {
+                *mine = *theirs;
+            }
+        }
+        self.approx_shape |= other.approx_shape;
+        self.thumbenclosed |= other.thumbenclosed;
+        self.abs_extfidir |= other.abs_extfidir;
+        self.rel_extfidir |= other.rel_extfidir;
+        self.approx_extfidir |= other.approx_extfidir;
+        self.abs_palmor |= other.abs_palmor;
+        self.rel_palmor |= other.rel_palmor;
+        self.approx_palmor |= other.approx_palmor;
+    }
+}
+
+/// The configuration of each hand.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct HandPair {
+    pub dominant: HandConfig,
+    pub nondominant: HandConfig,
+}
+
+impl HandPair {
+    /// The union of a list of hand configuration items: a `handconfig` applies to both
+    /// hands, a `split_handconfig` to each hand separately.
+    pub fn from_items(items: &[super::HandConfigItem]) -> Self {
+        let mut pair = Self::default();
+        for item in items {
+            match item {
+                super::HandConfigItem::Both(h) => {
+                    pair.dominant.overlay(h);
+                    pair.nondominant.overlay(h);
+                }
+                super::HandConfigItem::Split {
+                    dominant,
+                    nondominant,
+                } => {
+                    pair.dominant.overlay(dominant);
+                    pair.nondominant.overlay(nondominant);
+                }
+            }
+        }
+        pair
+    }
+}
+
 /// Bending of the three joints of a digit (base knuckle first), each 0 (straight) ..= 4
 /// (maximal, about 90°), written either by name or as a three-digit code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -246,5 +380,60 @@ vocabulary! {
         Halfout = "halfout",
         Across = "across",
         Opposed = "opposed",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::document::HandConfigItem;
+
+    #[test]
+    fn items_combine_per_hand() {
+        let shape = HandConfig {
+            handshape: Some(Handshape::Flat),
+            thumbpos: Some(ThumbPos::Named(ThumbName::Across)),
+            ..HandConfig::default()
+        };
+        let split = HandConfigItem::Split {
+            dominant: HandConfig {
+                extfidir: Some(Direction::Up),
+                approx_extfidir: true,
+                ..HandConfig::default()
+            },
+            nondominant: HandConfig {
+                handshape: Some(Handshape::Fist),
+                palmor: Some(Direction8::Left),
+                ..HandConfig::default()
+            },
+        };
+        let pair = HandPair::from_items(&[HandConfigItem::Both(shape), split]);
+        assert_eq!(pair.dominant.handshape, Some(Handshape::Flat));
+        assert_eq!(pair.dominant.extfidir, Some(Direction::Up));
+        assert!(pair.dominant.approx_extfidir && !pair.nondominant.approx_extfidir);
+        assert_eq!(
+            pair.nondominant.handshape,
+            Some(Handshape::Fist),
+            "later items override"
+        );
+        assert_eq!(
+            pair.nondominant.thumbpos,
+            Some(ThumbPos::Named(ThumbName::Across))
+        );
+        assert_eq!(pair.nondominant.palmor, Some(Direction8::Left));
+        assert_eq!(pair.dominant.palmor, None);
+        assert!(HandPair::from_items(&[]).dominant.is_empty());
+    }
+
+    #[test]
+    fn named_bends_and_thumb_positions_expand_to_codes() {
+        assert_eq!(Bend::Named(BendName::Dblbent).joints(), [4, 4, 0]);
+        assert_eq!(Bend::parse_value("031"), Some(Bend::Code([0, 3, 1])));
+        assert_eq!(Bend::parse_value("051"), None);
+        assert_eq!(
+            ThumbPos::parse_value("halfout").map(ThumbPos::angles),
+            Some([2, 0])
+        );
+        assert_eq!(ThumbPos::Code([1, 2]).value(), "12");
     }
 }

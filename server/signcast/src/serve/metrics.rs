@@ -64,6 +64,7 @@ pub struct Metrics {
     pub streams_started: AtomicU64,
     pub frames_sent: AtomicU64,
     pub frames_skipped: AtomicU64,
+    pub lag_events: AtomicU64,
     pub synthesis_seconds: Histogram,
     pub frame_lateness_seconds: Histogram,
 }
@@ -79,6 +80,7 @@ impl Default for Metrics {
             streams_started: AtomicU64::new(0),
             frames_sent: AtomicU64::new(0),
             frames_skipped: AtomicU64::new(0),
+            lag_events: AtomicU64::new(0),
             synthesis_seconds: Histogram::new(SYNTH_BOUNDS),
             frame_lateness_seconds: Histogram::new(LATENESS_BOUNDS),
         }
@@ -142,6 +144,13 @@ impl Metrics {
             "counter",
             "Paced frames dropped because the client was behind.",
             &self.frames_skipped,
+        );
+        gauge(
+            &mut out,
+            "signcast_lagging_total",
+            "counter",
+            "Times a paced client fell behind (lagging events).",
+            &self.lag_events,
         );
         self.synthesis_seconds.render(
             "signcast_synthesis_seconds",

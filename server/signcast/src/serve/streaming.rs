@@ -414,13 +414,12 @@ impl Task {
             frames.push(p.plan.frame(p.clip_no, p.next, key, &mut self.pose));
             p.key_sent = true;
             p.next += 1;
+            self.frames_sent += 1;
+            self.metrics.frames_sent.fetch_add(1, Ordering::Relaxed);
         }
-        let n = frames.len() as u64;
         if !frames.is_empty() {
             self.pending.push_back(event(Event::Frames(v1::FrameBatch { frames })));
         }
-        self.frames_sent += n;
-        self.metrics.frames_sent.fetch_add(n, Ordering::Relaxed);
         if self.playing.as_ref().is_some_and(|p| p.next >= p.plan.frame_count) {
             self.end_clip();
         }
@@ -487,6 +486,7 @@ impl Task {
         }
         if !sent && !self.lagging {
             self.lagging = true;
+            self.metrics.lag_events.fetch_add(1, Ordering::Relaxed);
             self.pending.push_back(event(Event::Lagging(v1::Lagging {
                 clip: clip_no,
                 skipped: u32::try_from(self.frames_skipped).unwrap_or(u32::MAX),
@@ -552,8 +552,11 @@ impl Task {
                     self.close_open_signs();
                     if let Some(p) = self.playing.as_mut() {
                         p.next = next;
-                        p.started = p.plan.clip.signs.partition_point(|s| s.start < t);
-                        p.ended = p.plan.clip.signs.partition_point(|s| s.end <= t).min(p.started);
+                        // Signs over by then stay silent; the one playing at the new position
+                        // gets its start mark with the next frame.
+                        let over = p.plan.clip.signs.partition_point(|s| s.end <= t);
+                        p.started = over;
+                        p.ended = over;
                     }
                     self.clock.rebase(now, t);
                 }

@@ -27,6 +27,12 @@
 //! - The left hand is the mirror image (its joint frames are the right's reflected in their
 //!   XZ plane), computed from the left hand's own bones.
 //!
+//! Over time (also measured on anna): a change of handshape blends the *parameters* —
+//! [`Hands::changing_pose`] with [`shape_progress`], a first-order approach at config's
+//! handshape controller rate (58 % after 40 ms), much faster than the arm's transition — and
+//! the non-dominant hand of a one-handed sign keeps the rest handshape ([`Hands::rest_pose`])
+//! throughout.
+//!
 //! ```
 //! use signcast_sigml::document::{HandConfig, Handshape};
 //! use signcast_synth::handshape::{Hands, Side, bone_names};
