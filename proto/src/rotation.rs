@@ -69,8 +69,17 @@ pub fn decode(packed: u64) -> [f32; 4] {
 
 /// Angle (radians) between two rotations given as quaternions `[x, y, z, w]`, computed in f64.
 pub fn angle_between(a: [f32; 4], b: [f32; 4]) -> f64 {
-    let norm = |q: [f32; 4]| q.iter().map(|&v| f64::from(v) * f64::from(v)).sum::<f64>().sqrt();
-    let dot: f64 = a.iter().zip(&b).map(|(&x, &y)| f64::from(x) * f64::from(y)).sum();
+    let norm = |q: [f32; 4]| {
+        q.iter()
+            .map(|&v| f64::from(v) * f64::from(v))
+            .sum::<f64>()
+            .sqrt()
+    };
+    let dot: f64 = a
+        .iter()
+        .zip(&b)
+        .map(|(&x, &y)| f64::from(x) * f64::from(y))
+        .sum();
     let c = (dot.abs() / (norm(a) * norm(b))).min(1.0);
     // 2·atan2(|sin|, |cos|) stays accurate near zero, where acos does not.
     2.0 * (1.0 - c * c).max(0.0).sqrt().atan2(c)
@@ -131,7 +140,11 @@ mod tests {
     #[test]
     fn degenerate_input_is_the_identity() {
         let id = decode(encode([0.0, 0.0, 0.0, 1.0]));
-        for bad in [[0.0; 4], [f32::NAN, 0.0, 0.0, 1.0], [f32::INFINITY, 0.0, 0.0, 0.0]] {
+        for bad in [
+            [0.0; 4],
+            [f32::NAN, 0.0, 0.0, 1.0],
+            [f32::INFINITY, 0.0, 0.0, 0.0],
+        ] {
             assert_eq!(decode(encode(bad)), id);
         }
         assert!(angle_between(id, [0.0, 0.0, 0.0, 1.0]) < 1e-6);

@@ -4,6 +4,7 @@
 //! Frames are pipelined two deep: frame i+1 is submitted before frame i is read back, so the
 //! rasteriser (lavapipe's threads) and the encoder (this thread) work at the same time.
 
+use std::collections::VecDeque;
 use std::sync::mpsc;
 use std::sync::{Arc, Mutex};
 
@@ -47,22 +48,24 @@ pub struct RenderSettings {
     pub fps: f32,
     pub camera: Camera,
     pub background: Background,
-    /// MSAA sample count: 1 (off) or 4. See [`DEFAULT_MSAA`].
+    /// MSAA sample count: 1 (off) or 4 (what lavapipe supports; others are refused). See
+    /// [`RenderSettings::new`] for the default.
     pub msaa: u32,
 }
 
-/// The default anti-aliasing. 4× MSAA on lavapipe costs about half the frame rate; at
-/// 1280×720 only 1× keeps ≥ 2× real time on a 2-core machine (see the benchmark), so the
-/// default is chosen per size by [`RenderSettings::new`].
+/// The anti-aliasing of small renders. On lavapipe 4× MSAA costs 2.3–2.8× the CPU time of
+/// a frame (benches/render.rs: 1280×720 ≈ 64 CPU-ms with 4× against ≈ 28 with 1×), so 4×
+/// at 720p cannot reach the 50 fps (2× real time at 25 fps) a 2-core machine must give.
 pub const DEFAULT_MSAA: u32 = 4;
 
-/// Above this many pixels the default drops MSAA to keep rendering faster than real time
-/// (below it, 4× MSAA still runs well over 50 fps on lavapipe).
+/// Up to this many pixels the default is [`DEFAULT_MSAA`]; above it, 1×. At 640×360 a 4×
+/// frame costs about what a 1280×720 1× frame does, so no default setting is slower than
+/// the 720p one that meets the target.
 pub const MSAA_PIXEL_BUDGET: u32 = 640 * 360;
 
 impl RenderSettings {
     /// Settings for `width`×`height` at `fps` with the upper-body camera, the default
-    /// background and the anti-aliasing that keeps the render faster than real time.
+    /// background, and 4× MSAA up to [`MSAA_PIXEL_BUDGET`] pixels, 1× above.
     pub fn new(width: u32, height: u32, fps: f32) -> Self {
         let pixels = width.saturating_mul(height);
         Self {
@@ -494,7 +497,9 @@ impl Renderer {
                 address_mode_v: address,
                 mag_filter: wgpu::FilterMode::Linear,
                 min_filter: wgpu::FilterMode::Linear,
-                mipmap_filter: wgpu::MipmapFilterMode::Linear,
+                // Bilinear within the nearest mip: trilinear costs lavapipe a tenth of
+                // the frame at 720p and the atlas is mostly flat colour.
+                mipmap_filter: wgpu::MipmapFilterMode::Nearest,
                 ..Default::default()
             });
             let factor = init(
@@ -682,11 +687,11 @@ impl Renderer {
         let mut weights = Vec::new();
         let mut active = Vec::new();
         let mut tight = Vec::new();
-        let mut pending: Option<Pending> = None;
+        // Frames submitted and not yet read back, oldest first (at most two).
+        let mut in_flight: VecDeque<Pending> = VecDeque::with_capacity(2);
         let mut slot = 0usize;
-        loop {
-            let next = frames.next_into(&mut pose);
-            if let Some((index, _time)) = next {
+        let mut run = || -> Result<(), RenderError> {
+            while let Some((index, _time)) = frames.next_into(&mut pose) {
                 model.world_matrices(&binding, &pose, &mut world);
                 model.skin_matrices(&world, &mut skin);
                 model.morph_weights(&binding, &pose, &mut weights);
@@ -702,31 +707,50 @@ impl Renderer {
                         }),
                 );
                 globals.active_morphs = active.len() as u32;
-                let submitted =
+                let (submission, mapped) =
                     self.submit_frame(&globals, &skin, &active, settings, model, &pipelines, slot)?;
-                // Read the previous frame while this one renders.
-                if let Some(p) = pending.take() {
-                    self.deliver(p, &mut tight, sink)?;
-                }
-                pending = Some(Pending {
+                in_flight.push_back(Pending {
                     index,
                     slot,
-                    submission: submitted.0,
-                    mapped: submitted.1,
+                    submission,
+                    mapped,
                 });
                 slot ^= 1;
-            } else {
-                if let Some(p) = pending.take() {
+                // Read the previous frame while this one renders.
+                if in_flight.len() > 1
+                    && let Some(p) = in_flight.pop_front()
+                {
                     self.deliver(p, &mut tight, sink)?;
                 }
-                break;
             }
+            while let Some(p) = in_flight.pop_front() {
+                self.deliver(p, &mut tight, sink)?;
+            }
+            sink.finish()
+        };
+        let result = run();
+        if result.is_err() {
+            // Leave no buffer mapped or pending, so the renderer serves the next render.
+            for p in in_flight.drain(..) {
+                self.abandon(p);
+            }
+            let _ = self.check_errors("abandoned render");
         }
-        sink.finish()?;
+        result?;
         Ok(RenderStats {
             frames: frame_count,
             seconds: start.elapsed().as_secs_f64(),
         })
+    }
+
+    fn abandon(&self, p: Pending) {
+        let _ = self.device.poll(wgpu::PollType::Wait {
+            submission_index: Some(p.submission),
+            timeout: None,
+        });
+        if let (Ok(Ok(())), Some(t)) = (p.mapped.recv(), &self.targets) {
+            t.readback[p.slot].unmap();
+        }
     }
 
     #[allow(clippy::too_many_arguments)]

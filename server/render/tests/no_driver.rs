@@ -17,7 +17,11 @@ fn no_vulkan_driver_is_a_clear_error() {
         return;
     }
     let out = std::process::Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", "no_vulkan_driver_is_a_clear_error", "--nocapture"])
+        .args([
+            "--exact",
+            "no_vulkan_driver_is_a_clear_error",
+            "--nocapture",
+        ])
         .env(CHILD, "1")
         .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
         .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
@@ -40,7 +44,11 @@ fn a_non_vulkan_backend_request_is_refused() {
         return;
     }
     let out = std::process::Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", "no_vulkan_driver_is_a_clear_error", "--nocapture"])
+        .args([
+            "--exact",
+            "no_vulkan_driver_is_a_clear_error",
+            "--nocapture",
+        ])
         .env(CHILD, "1")
         .env("WGPU_BACKEND", "gl")
         .output()

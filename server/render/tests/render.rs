@@ -417,3 +417,46 @@ fn morph_weights_move_the_face() {
         "renders are deterministic"
     );
 }
+
+/// A sink that refuses its third frame, as a closed network stream would.
+struct FailingSink(usize);
+
+impl signcast_render::FrameSink for FailingSink {
+    fn begin(&mut self, _: &signcast_render::VideoInfo) -> Result<(), RenderError> {
+        Ok(())
+    }
+    fn frame(&mut self, f: &signcast_render::FrameImage<'_>) -> Result<(), RenderError> {
+        self.0 += 1;
+        if f.index == 2 {
+            return Err(RenderError::Settings("client went away".into()));
+        }
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<(), RenderError> {
+        panic!("finish after a failed frame");
+    }
+}
+
+#[test]
+fn a_failed_sink_stops_the_render_and_the_renderer_goes_on() {
+    let Some(model) = avatar_or_skip("failing sink test") else {
+        return;
+    };
+    let Some(mut renderer) = renderer_or_skip("failing sink test") else {
+        return;
+    };
+    let clip = arm_raise_clip(model, 0.4);
+    let settings = small(64, 64);
+    let mut failing = FailingSink(0);
+    let e = renderer
+        .render_clip(model, &clip, &settings, &mut failing)
+        .unwrap_err();
+    assert!(e.to_string().contains("client went away"), "{e}");
+    assert_eq!(failing.0, 3, "frames after the failure were delivered");
+    let mut sink = MemorySink::default();
+    renderer
+        .render_clip(model, &clip, &settings, &mut sink)
+        .unwrap();
+    assert_eq!(sink.frames.len(), 10);
+    assert!(sink.finished);
+}

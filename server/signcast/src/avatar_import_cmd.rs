@@ -15,6 +15,8 @@ pub enum MappingArg {
     Mixamo,
     /// MakeHuman / MPFB default rig.
     Makehuman,
+    /// Nodes named by ARP 4-character codes (a JASigning avatar exported to glb).
+    Arp,
     /// The table that finds the most bones.
     Auto,
 }
@@ -48,6 +50,7 @@ pub fn run(args: ImportArgs) -> anyhow::Result<ExitCode> {
         MappingArg::Auto => vec![None],
         MappingArg::Makehuman => vec![Some(Mapping::MakeHuman)],
         MappingArg::Mixamo => vec![Some(Mapping::Mixamo)],
+        MappingArg::Arp => vec![Some(Mapping::Arp)],
         MappingArg::Vrm => vec![Some(Mapping::Vrm1), Some(Mapping::Vrm0)],
     };
     let mut last_err = None;
@@ -85,7 +88,7 @@ pub fn run(args: ImportArgs) -> anyhow::Result<ExitCode> {
     );
     if !r.dropped_morphs.is_empty() {
         eprintln!(
-            "{} morph targets have no ARP name and were left out: {}",
+            "{} morph targets left out (no ARP name, or an ARP-named target of the same meaning won): {}",
             r.dropped_morphs.len(),
             r.dropped_morphs.join(" ")
         );

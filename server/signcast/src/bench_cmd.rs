@@ -65,7 +65,9 @@ pub struct ServeBench {
 pub fn run(cmd: BenchCommand) -> anyhow::Result<ExitCode> {
     match cmd {
         BenchCommand::Serve(args) => {
-            let rt = tokio::runtime::Builder::new_multi_thread().enable_all().build()?;
+            let rt = tokio::runtime::Builder::new_multi_thread()
+                .enable_all()
+                .build()?;
             rt.block_on(bench(args))?;
             Ok(ExitCode::SUCCESS)
         }
@@ -79,7 +81,10 @@ struct Started {
 
 impl Drop for Started {
     fn drop(&mut self) {
-        let _ = std::process::Command::new("kill").arg("-TERM").arg(self.child.id().to_string()).status();
+        let _ = std::process::Command::new("kill")
+            .arg("-TERM")
+            .arg(self.child.id().to_string())
+            .status();
         let deadline = Instant::now() + Duration::from_secs(15);
         while Instant::now() < deadline {
             if let Ok(Some(_)) = self.child.try_wait() {
@@ -102,7 +107,11 @@ fn start_server(avatars: &[PathBuf], max_streams: usize) -> anyhow::Result<(Star
     for a in avatars {
         cmd.arg("--avatars").arg(a);
     }
-    let mut child = cmd.stdout(Stdio::piped()).stderr(Stdio::inherit()).spawn().context("starting signcast serve")?;
+    let mut child = cmd
+        .stdout(Stdio::piped())
+        .stderr(Stdio::inherit())
+        .spawn()
+        .context("starting signcast serve")?;
     let stdout = child.stdout.take().context("server stdout")?;
     let started = Started { child };
     let mut line = String::new();
@@ -119,12 +128,20 @@ const TYPICAL_SIGN: &str = "<sigml><hns_sign gloss=\"HOUSE\"><hamnosys_manual><h
 <hamextfingeru/><hampalml/><hamshoulders/><hammoveo/></hamnosys_manual></hns_sign></sigml>";
 
 fn many_signs(n: usize) -> String {
-    let one = TYPICAL_SIGN.trim_start_matches("<sigml>").trim_end_matches("</sigml>");
+    let one = TYPICAL_SIGN
+        .trim_start_matches("<sigml>")
+        .trim_end_matches("</sigml>");
     format!("<sigml>{}</sigml>", one.repeat(n))
 }
 
 async fn bench(args: ServeBench) -> anyhow::Result<()> {
-    let max_target = args.streams.iter().copied().max().unwrap_or(0).max(args.idle_streams);
+    let max_target = args
+        .streams
+        .iter()
+        .copied()
+        .max()
+        .unwrap_or(0)
+        .max(args.idle_streams);
     let (started, http) = match args.http {
         Some(a) => (None, a),
         None => {
@@ -137,17 +154,23 @@ async fn bench(args: ServeBench) -> anyhow::Result<()> {
     let listing: serde_json::Value = serde_json::from_slice(&listing)?;
     let avatar = match args.avatar.clone() {
         Some(a) => a,
-        None => listing["avatars"][0]["name"].as_str().context("the server lists no avatar")?.to_string(),
+        None => listing["avatars"][0]["name"]
+            .as_str()
+            .context("the server lists no avatar")?
+            .to_string(),
     };
     let sign = match &args.sigml {
-        Some(p) => std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?,
+        Some(p) => {
+            std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?
+        }
         None => TYPICAL_SIGN.to_string(),
     };
     println!("bench serve: server http://{http}, avatar {avatar}");
 
     // (a)
     let body = serde_json::json!({"avatar": avatar, "sigml": sign, "fps": 25}).to_string();
-    let (count, errors, elapsed) = animate_load(http, &body, args.animate_clients, args.animate_seconds).await?;
+    let (count, errors, elapsed) =
+        animate_load(http, &body, args.animate_clients, args.animate_seconds).await?;
     println!(
         "(a) animate: {:.0} requests/s ({count} ok, {errors} failed, {} clients, {:.1} s, {} bytes of SiGML)",
         count as f64 / elapsed,
@@ -195,15 +218,23 @@ async fn bench(args: ServeBench) -> anyhow::Result<()> {
         // Let the server close the last step's streams.
         tokio::time::sleep(Duration::from_millis(500)).await;
     }
-    println!("(b) largest passing: {best} concurrent paced streams (p99 lateness <= {} ms)", args.lateness_ms);
+    println!(
+        "(b) largest passing: {best} concurrent paced streams (p99 lateness <= {} ms)",
+        args.lateness_ms
+    );
 
     // (d)
     match pid {
         Some(pid) => {
             let (per, n) = idle_memory(http, &avatar, pid, args.idle_streams).await?;
-            println!("(d) memory per idle stream: {:.1} KiB (server RSS delta over {n} idle sessions)", per / 1024.0);
+            println!(
+                "(d) memory per idle stream: {:.1} KiB (server RSS delta over {n} idle sessions)",
+                per / 1024.0
+            );
         }
-        None => println!("(d) memory per idle stream: skipped (needs a server started by the bench)"),
+        None => {
+            println!("(d) memory per idle stream: skipped (needs a server started by the bench)")
+        }
     }
     drop(started);
     Ok(())
@@ -224,7 +255,12 @@ async fn connect(addr: SocketAddr) -> anyhow::Result<BufReader<TcpStream>> {
 }
 
 /// One HTTP/1.1 request on a keep-alive connection; returns status and body.
-async fn http_request(conn: &mut BufReader<TcpStream>, method: &str, path: &str, body: &str) -> anyhow::Result<(u16, Vec<u8>)> {
+async fn http_request(
+    conn: &mut BufReader<TcpStream>,
+    method: &str,
+    path: &str,
+    body: &str,
+) -> anyhow::Result<(u16, Vec<u8>)> {
     let req = format!(
         "{method} {path} HTTP/1.1\r\nHost: bench\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
         body.len()
@@ -232,7 +268,11 @@ async fn http_request(conn: &mut BufReader<TcpStream>, method: &str, path: &str,
     conn.get_mut().write_all(req.as_bytes()).await?;
     let mut line = String::new();
     conn.read_line(&mut line).await?;
-    let status: u16 = line.split_whitespace().nth(1).and_then(|s| s.parse().ok()).context("bad status line")?;
+    let status: u16 = line
+        .split_whitespace()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .context("bad status line")?;
     let mut length = 0usize;
     loop {
         line.clear();
@@ -254,7 +294,12 @@ async fn http_request(conn: &mut BufReader<TcpStream>, method: &str, path: &str,
     Ok((status, out))
 }
 
-async fn animate_load(http: SocketAddr, body: &str, clients: usize, seconds: f64) -> anyhow::Result<(u64, u64, f64)> {
+async fn animate_load(
+    http: SocketAddr,
+    body: &str,
+    clients: usize,
+    seconds: f64,
+) -> anyhow::Result<(u64, u64, f64)> {
     let started = Instant::now();
     let until = started + Duration::from_secs_f64(seconds);
     let body = Arc::new(body.to_string());
@@ -284,7 +329,8 @@ type Ws = tokio_tungstenite::WebSocketStream<tokio_tungstenite::MaybeTlsStream<T
 
 async fn ws_connect(http: SocketAddr) -> anyhow::Result<Ws> {
     let mut req = format!("ws://{http}/v1/stream").into_client_request()?;
-    req.headers_mut().insert("Sec-WebSocket-Protocol", "signcast.v1.proto".parse()?);
+    req.headers_mut()
+        .insert("Sec-WebSocket-Protocol", "signcast.v1.proto".parse()?);
     let (ws, _) = tokio_tungstenite::connect_async(req).await?;
     Ok(ws)
 }
@@ -295,7 +341,11 @@ fn start_cmd(avatar: &str, sigml: &str, close_when_idle: bool) -> Message {
             avatar: avatar.to_string(),
             sigml: sigml.to_string(),
             close_when_idle,
-            options: Some(v1::StreamOptions { mode: v1::Mode::Paced as i32, fps: 25.0, ..Default::default() }),
+            options: Some(v1::StreamOptions {
+                mode: v1::Mode::Paced as i32,
+                fps: 25.0,
+                ..Default::default()
+            }),
         })),
     };
     Message::Binary(cmd.encode_to_vec().into())
@@ -333,7 +383,13 @@ struct PacedResult {
 }
 
 /// `n` paced streams at once; lateness of frame i = arrival − (arrival of frame 0 + i / 25).
-async fn paced_streams(http: SocketAddr, avatar: &str, sigml: &str, n: usize, seconds: f64) -> anyhow::Result<PacedResult> {
+async fn paced_streams(
+    http: SocketAddr,
+    avatar: &str,
+    sigml: &str,
+    n: usize,
+    seconds: f64,
+) -> anyhow::Result<PacedResult> {
     let mut conns = Vec::with_capacity(n);
     for _ in 0..n {
         match ws_connect(http).await {
@@ -364,7 +420,9 @@ async fn paced_streams(http: SocketAddr, avatar: &str, sigml: &str, n: usize, se
                     Ok(Some(m)) => m?,
                 };
                 let now = Instant::now();
-                let Some(indices) = frames_of(&msg) else { continue };
+                let Some(indices) = frames_of(&msg) else {
+                    continue;
+                };
                 for i in indices {
                     let (t0, i0) = *anchor.get_or_insert((now, i));
                     if let Some(l) = last {
@@ -411,7 +469,12 @@ fn rss_bytes(pid: u32) -> anyhow::Result<f64> {
 }
 
 /// Server RSS growth per idle session (started, nothing queued, connection open).
-async fn idle_memory(http: SocketAddr, avatar: &str, pid: u32, n: usize) -> anyhow::Result<(f64, usize)> {
+async fn idle_memory(
+    http: SocketAddr,
+    avatar: &str,
+    pid: u32,
+    n: usize,
+) -> anyhow::Result<(f64, usize)> {
     // Warm up allocator pools with a small batch first, so the delta is the streams' own.
     let mut warm = Vec::new();
     for _ in 0..16 {

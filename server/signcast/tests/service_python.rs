@@ -14,7 +14,9 @@ use support::{Server, avatar_dir};
 
 #[test]
 fn python_grpcio_and_websockets_clients() {
-    let Some(dir) = avatar_dir("python_clients", &["anna"]) else { return };
+    let Some(dir) = avatar_dir("python_clients", &["anna"]) else {
+        return;
+    };
     let have = Command::new("python3")
         .args(["-c", "import grpc, grpc_tools, websockets"])
         .status()
@@ -24,14 +26,24 @@ fn python_grpcio_and_websockets_clients() {
             std::env::var("CI").is_err(),
             "python3 with grpcio, grpcio-tools and websockets is required in CI (pip install -r tests/python/requirements.txt)"
         );
-        println!("python packages missing (pip install -r tests/python/requirements.txt): skipping python_grpcio_and_websockets_clients");
+        println!(
+            "python packages missing (pip install -r tests/python/requirements.txt): skipping python_grpcio_and_websockets_clients"
+        );
         return;
     }
     let server = Server::start(&dir, &[]);
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/python/service_clients.py");
+    let script =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/python/service_clients.py");
     let out = Command::new("python3")
         .arg(&script)
-        .args(["--grpc", &server.grpc.to_string(), "--http", &server.http.to_string(), "--avatar", "anna"])
+        .args([
+            "--grpc",
+            &server.grpc.to_string(),
+            "--http",
+            &server.http.to_string(),
+            "--avatar",
+            "anna",
+        ])
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);

@@ -27,7 +27,11 @@ pub fn avatar_dir(test: &str, names: &[&str]) -> Option<PathBuf> {
 
 pub fn link_avatar(dir: &Path, name: &str) {
     let reference = std::env::var_os("SIGNCAST_REFERENCE").unwrap();
-    std::os::unix::fs::symlink(Path::new(&reference).join("avatars").join(name), dir.join(name)).unwrap();
+    std::os::unix::fs::symlink(
+        Path::new(&reference).join("avatars").join(name),
+        dir.join(name),
+    )
+    .unwrap();
 }
 
 #[derive(Debug)]
@@ -40,7 +44,14 @@ pub struct Server {
 impl Server {
     pub fn start(avatars: &Path, extra: &[&str]) -> Server {
         let mut child = Command::new(env!("CARGO_BIN_EXE_signcast"))
-            .args(["serve", "--http", "127.0.0.1:0", "--grpc", "127.0.0.1:0", "--avatars"])
+            .args([
+                "serve",
+                "--http",
+                "127.0.0.1:0",
+                "--grpc",
+                "127.0.0.1:0",
+                "--avatars",
+            ])
             .arg(avatars)
             .args(extra)
             .env("RUST_LOG", "warn")
@@ -75,7 +86,11 @@ impl Server {
     }
 
     pub fn signal(&self, sig: &str) {
-        let ok = Command::new("kill").arg(format!("-{sig}")).arg(self.child.id().to_string()).status().unwrap();
+        let ok = Command::new("kill")
+            .arg(format!("-{sig}"))
+            .arg(self.child.id().to_string())
+            .status()
+            .unwrap();
         assert!(ok.success());
     }
 
@@ -87,7 +102,10 @@ impl Server {
             if let Some(status) = self.child.try_wait().unwrap() {
                 return (status, started.elapsed());
             }
-            assert!(started.elapsed() < limit, "server did not exit within {limit:?}");
+            assert!(
+                started.elapsed() < limit,
+                "server did not exit within {limit:?}"
+            );
             std::thread::sleep(Duration::from_millis(20));
         }
     }
@@ -113,11 +131,20 @@ pub fn sigml(n: usize) -> String {
 }
 
 /// Minimal HTTP/1.1 client (one request per connection), so the tests need no HTTP crate.
-pub fn http(method: &str, addr: SocketAddr, path: &str, headers: &[(&str, &str)], body: &[u8]) -> (u16, String) {
+pub fn http(
+    method: &str,
+    addr: SocketAddr,
+    path: &str,
+    headers: &[(&str, &str)],
+    body: &[u8],
+) -> (u16, String) {
     use std::io::{Read, Write};
     let mut s = std::net::TcpStream::connect(addr).unwrap();
     s.set_read_timeout(Some(Duration::from_secs(30))).unwrap();
-    let mut req = format!("{method} {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\nContent-Length: {}\r\n", body.len());
+    let mut req = format!(
+        "{method} {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\nContent-Length: {}\r\n",
+        body.len()
+    );
     for (k, v) in headers {
         req.push_str(&format!("{k}: {v}\r\n"));
     }
@@ -128,20 +155,45 @@ pub fn http(method: &str, addr: SocketAddr, path: &str, headers: &[(&str, &str)]
     let mut out = Vec::new();
     let _ = s.read_to_end(&mut out);
     let text = String::from_utf8_lossy(&out).into_owned();
-    let status = text.split_whitespace().nth(1).and_then(|c| c.parse().ok()).unwrap_or(0);
-    let body = text.split_once("\r\n\r\n").map(|(_, b)| b.to_string()).unwrap_or_default();
+    let status = text
+        .split_whitespace()
+        .nth(1)
+        .and_then(|c| c.parse().ok())
+        .unwrap_or(0);
+    let body = text
+        .split_once("\r\n\r\n")
+        .map(|(_, b)| b.to_string())
+        .unwrap_or_default();
     // Chunked bodies: good enough to search and parse JSON when there is a single chunk.
-    let body = if text.to_ascii_lowercase().contains("transfer-encoding: chunked") {
-        body.split_once("\r\n").map(|(_, rest)| rest.rsplitn(3, "\r\n").last().unwrap_or("").to_string()).unwrap_or_default()
+    let body = if text
+        .to_ascii_lowercase()
+        .contains("transfer-encoding: chunked")
+    {
+        body.split_once("\r\n")
+            .map(|(_, rest)| rest.rsplitn(3, "\r\n").last().unwrap_or("").to_string())
+            .unwrap_or_default()
     } else {
         body
     };
     (status, body)
 }
 
-pub fn post_json(addr: SocketAddr, path: &str, json: &serde_json::Value) -> (u16, serde_json::Value) {
-    let (status, body) = http("POST", addr, path, &[("Content-Type", "application/json")], json.to_string().as_bytes());
-    (status, serde_json::from_str(&body).unwrap_or(serde_json::Value::Null))
+pub fn post_json(
+    addr: SocketAddr,
+    path: &str,
+    json: &serde_json::Value,
+) -> (u16, serde_json::Value) {
+    let (status, body) = http(
+        "POST",
+        addr,
+        path,
+        &[("Content-Type", "application/json")],
+        json.to_string().as_bytes(),
+    );
+    (
+        status,
+        serde_json::from_str(&body).unwrap_or(serde_json::Value::Null),
+    )
 }
 
 pub fn assert_healthy(server: &Server) {
@@ -154,7 +206,10 @@ pub fn assert_healthy(server: &Server) {
     );
     assert_eq!(status, 200, "{v}");
     let duration = v["duration"].as_f64().unwrap();
-    assert_eq!(v["frames"].as_array().map(Vec::len), Some(frame_count(duration, 25.0)));
+    assert_eq!(
+        v["frames"].as_array().map(Vec::len),
+        Some(frame_count(duration, 25.0))
+    );
 }
 
 /// Frames of a clip of `duration` seconds at `fps` (frame i at i / fps, the last one before the

@@ -292,6 +292,46 @@ fn every_reference_avatar_makes_every_base_form() {
         .unwrap();
         let hands = Hands::new(&config.hands, &asd, config.wait_gesture())
             .unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+        // Flat: the proximal phalanges point along the wrist's bone axis; fist: they point into
+        // the palm (+Y for the right hand, −Y for the left) and the middle ones back.
+        let flat = HandConfig {
+            handshape: Some(Handshape::Flat),
+            ..HandConfig::default()
+        };
+        let fist = HandConfig {
+            handshape: Some(Handshape::Fist),
+            ..HandConfig::default()
+        };
+        for side in [Side::Right, Side::Left] {
+            let idx = hands.bone_indices(side);
+            let (pf, pk) = (
+                hands.hand_pose(&flat, side).unwrap(),
+                hands.hand_pose(&fist, side).unwrap(),
+            );
+            let palm = if side == Side::Right { 1.0 } else { -1.0 };
+            for k in 0..4 {
+                let mc = idx[3 + 4 * k].map_or(Quat::IDENTITY, |i| asd.joints[i].rotation);
+                let base = |p: &signcast_synth::handshape::HandPose| mc * p.rotations[4 + 4 * k];
+                let d_flat = base(&pf) * glam::Vec3::X;
+                assert!(
+                    d_flat.x > 0.85,
+                    "{}: {side:?} finger {k} flat points {d_flat}",
+                    dir.display()
+                );
+                let d_base = base(&pk) * glam::Vec3::X;
+                assert!(
+                    d_base.y * palm > 0.7,
+                    "{}: {side:?} finger {k} fist proximal phalanx {d_base}",
+                    dir.display()
+                );
+                let d_mid = base(&pk) * pk.rotations[5 + 4 * k] * glam::Vec3::X;
+                assert!(
+                    d_mid.x < -0.5,
+                    "{}: {side:?} finger {k} fist middle phalanx {d_mid}",
+                    dir.display()
+                );
+            }
+        }
         for &h in Handshape::ALL {
             for t in [
                 None,

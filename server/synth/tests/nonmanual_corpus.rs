@@ -61,10 +61,9 @@ fn corpus_nm_against_animgen() {
         let sigml = corpus.join("gsigml").join(format!("{name}.sigml"));
         let parsed = signcast_sigml::parse(&std::fs::read(&sigml).unwrap());
         let doc = parsed.document;
-        let moving = doc
-            .signs
-            .iter()
-            .any(|s| s.nonmanual.head.is_some() || s.nonmanual.body.is_some() || s.nonmanual.extra.is_some());
+        let moving = doc.signs.iter().any(|s| {
+            s.nonmanual.head.is_some() || s.nonmanual.body.is_some() || s.nonmanual.extra.is_some()
+        });
         let synth = synthesize(&doc, &avatar, &Options::default()).expect("synthesis");
         let cand = out.join(format!("{name}.cas.json"));
         let mut f = std::io::BufWriter::new(std::fs::File::create(&cand).unwrap());

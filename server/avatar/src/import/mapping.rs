@@ -19,15 +19,19 @@ pub enum Mapping {
     Mixamo,
     /// MakeHuman / MPFB default rig (`upperarm01.L`), the default avatar's.
     MakeHuman,
+    /// Nodes already named by their 4-character ARP codes (e.g. a JASigning avatar exported
+    /// with `signcast avatar export-gltf`).
+    Arp,
 }
 
 impl Mapping {
     /// All tables, in the order `auto` tries them.
-    pub const ALL: [Mapping; 4] = [
+    pub const ALL: [Mapping; 5] = [
         Mapping::MakeHuman,
         Mapping::Mixamo,
         Mapping::Vrm1,
         Mapping::Vrm0,
+        Mapping::Arp,
     ];
 
     /// A short name for messages.
@@ -37,12 +41,16 @@ impl Mapping {
             Mapping::Vrm1 => "vrm1",
             Mapping::Mixamo => "mixamo",
             Mapping::MakeHuman => "makehuman",
+            Mapping::Arp => "arp",
         }
     }
 
     /// The source bone name of an ARP joint in this convention (None: the convention has no
     /// such bone, e.g. metacarpals in VRM and Mixamo).
     pub fn source_name(self, arp: &str) -> Option<String> {
+        if self == Mapping::Arp {
+            return ARP_JOINTS.contains(&arp).then(|| arp.to_string());
+        }
         let side = match arp.as_bytes().first() {
             Some(b'L') => Side::Left,
             _ => Side::Right,
@@ -116,12 +124,18 @@ impl Mapping {
                         if joint == 0 {
                             return None;
                         }
-                        format!("Hand{}{joint}", FINGER_WORDS.get(digit - 1)?)
+                        // Mixamo calls the little finger "Pinky".
+                        let word = if digit == 5 {
+                            "Pinky"
+                        } else {
+                            FINGER_WORDS.get(digit - 1)?
+                        };
+                        format!("Hand{word}{joint}")
                     }
                 };
                 Some(format!("{s}{base}"))
             }
-            Mapping::Vrm0 | Mapping::Vrm1 => {
+            Mapping::Vrm0 | Mapping::Vrm1 | Mapping::Arp => {
                 let s = side.word().to_ascii_lowercase();
                 let base = match part {
                     "EYE" => "Eye".to_string(),
@@ -298,6 +312,16 @@ mod tests {
             Mapping::Mixamo.source_name("LTH1").as_deref(),
             Some("LeftHandThumb1")
         );
+        assert_eq!(
+            Mapping::Mixamo.source_name("RPF2").as_deref(),
+            Some("RightHandPinky2")
+        );
+        assert_eq!(
+            Mapping::Vrm1.source_name("RPF2").as_deref(),
+            Some("rightLittleIntermediate")
+        );
+        assert_eq!(Mapping::Arp.source_name("LMC2").as_deref(), Some("LMC2"));
+        assert_eq!(Mapping::Arp.source_name("EN05"), None);
         assert_eq!(
             Mapping::Vrm0.source_name("LTH1").as_deref(),
             Some("leftThumbProximal")

@@ -141,6 +141,7 @@ pub fn build(
         uv: Vec2,
         links: Vec<(usize, f32)>,
     }
+    let head = rig.index("HEAD").unwrap_or(0);
     let mut gl: Vec<GlVertex> = Vec::new();
     let mut tris: Vec<([u32; 3], Part)> = Vec::new();
     for prim in &source.primitives {
@@ -155,7 +156,17 @@ pub fn build(
             // Links to ARP bones: merged per bone, strongest 4 kept, renormalised.
             let mut merged: Vec<(usize, f32)> = Vec::new();
             for &(node, w) in links {
-                let bone = rig.node_bone.get(node).copied().unwrap_or(0);
+                let mut bone = rig.node_bone.get(node).copied().unwrap_or(0);
+                // Skin (eyelids) follows the head, not the eyeball: the gaze pseudomorphs turn
+                // the eye bones and must not drag the lids round with them.
+                if part == Part::Body
+                    && rig
+                        .bones
+                        .get(bone)
+                        .is_some_and(|b| b.name == "LEYE" || b.name == "REYE")
+                {
+                    bone = head;
+                }
                 match merged.iter_mut().find(|(b, _)| *b == bone) {
                     Some(slot) => slot.1 += w,
                     None => merged.push((bone, w)),

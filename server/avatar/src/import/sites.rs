@@ -362,18 +362,28 @@ pub fn compute(rig: &Rig, surface: &Surface) -> Vec<SitePoint> {
         );
         face("tongue-C", 0.0, prof.stomion - 0.02 * sep, &[Part::Tongue]);
         // Below the chin: from inside the jaw, down (and down-forward for its extent).
+        // A ray that runs further than half an eye separation left the head through an
+        // opening (or started outside it): use the surface nearest to where the point should be.
         let jaw = Vec3::new(e.x, prof.chin, prof.chin_z - 0.5 * sep);
-        let p = c.cast_or(jaw, -Vec3::Y, BODY, jaw);
-        push("S-underchin-C".into(), head, p);
-        let p = c.cast_or(jaw, Vec3::new(0.0, -1.0, 0.6), BODY, jaw);
-        push("S-chinextent-C".into(), head, p);
+        for (name, dir) in [
+            ("S-underchin-C", Vec3::new(0.0, -1.0, 0.0)),
+            ("S-chinextent-C", Vec3::new(0.0, -1.0, 0.6).normalize()),
+        ] {
+            let expected = jaw + dir * 0.3 * sep;
+            let p = match c.cast(jaw, dir, BODY) {
+                Some((d, p)) if d <= 0.5 * sep => p,
+                _ => c.closest(expected, BODY).unwrap_or(expected),
+            };
+            push(name.into(), head, p);
+        }
         // Round the head's axis.
         let axis = |k: f32| Vec3::new(e.x, y(k), za);
         // From outside, towards the axis: the outermost surface (the ear rather than the
-        // head behind it, the skin rather than the inside of the mouth).
+        // head behind it, the skin rather than the inside of the mouth). The rays start 2.5
+        // eye separations out (a head is about 1.3 wide), so that big hair is skipped.
         let radial = |name: &str, o: Vec3, d: Vec3| {
             let d = d.normalize_or_zero();
-            let p = c.cast_or(o + d * 0.3, -d, BODY, o + d * sep);
+            let p = c.cast_or(o + d * 2.5 * sep, -d, BODY, o + d * sep);
             push(format!("S-{name}"), head, p);
         };
         radial("headtop-C", axis(0.0), Vec3::Y);
@@ -616,10 +626,8 @@ mod tests {
     #[test]
     fn closest_point_on_triangle_regions() {
         let (a, b, c) = (Vec3::ZERO, Vec3::X, Vec3::Y);
-        assert_eq!(
-            closest_on_triangle(Vec3::new(0.2, 0.2, 1.0), a, b, c),
-            Vec3::new(0.2, 0.2, 0.0)
-        );
+        let inside = closest_on_triangle(Vec3::new(0.2, 0.2, 1.0), a, b, c);
+        assert!((inside - Vec3::new(0.2, 0.2, 0.0)).length() < 1e-6);
         assert_eq!(closest_on_triangle(Vec3::new(-1.0, -1.0, 0.0), a, b, c), a);
         assert_eq!(closest_on_triangle(Vec3::new(2.0, -0.5, 0.0), a, b, c), b);
         let edge = closest_on_triangle(Vec3::new(1.0, 1.0, 0.0), a, b, c);

@@ -15,17 +15,34 @@ pub enum AnimateError {
     #[error("the SiGML document is {size} bytes, more than the limit of {limit}")]
     TooLarge { size: usize, limit: usize },
     #[error("{line}:{column}: {message}")]
-    Xml { line: u32, column: u32, message: String },
+    Xml {
+        line: u32,
+        column: u32,
+        message: String,
+    },
     #[error("{line}:{column}: {message}")]
-    Sigml { line: u32, column: u32, sign: Option<usize>, message: String },
+    Sigml {
+        line: u32,
+        column: u32,
+        sign: Option<usize>,
+        message: String,
+    },
     #[error("sign {sign}: invalid HamNoSys: {message}")]
-    Hamnosys { line: u32, column: u32, sign: usize, message: String },
+    Hamnosys {
+        line: u32,
+        column: u32,
+        sign: usize,
+        message: String,
+    },
     #[error("the document has {count} signs, more than the limit of {limit}")]
     TooManySigns { count: usize, limit: usize },
     #[error("the clip would last {seconds:.1} s, more than the limit of {limit} s")]
     TooLong { seconds: f32, limit: f32 },
     #[error("{}synthesis failed: {message}", sign.map(|s| format!("sign {s}: ")).unwrap_or_default())]
-    Synthesis { sign: Option<usize>, message: String },
+    Synthesis {
+        sign: Option<usize>,
+        message: String,
+    },
 }
 
 impl From<AnimateError> for ApiError {
@@ -36,19 +53,24 @@ impl From<AnimateError> for ApiError {
             AnimateError::Xml { line, column, .. } => {
                 ApiError::new(Kind::InvalidArgument, "invalid_xml", message).at(line, column)
             }
-            AnimateError::Sigml { line, column, sign, .. } => {
-                let e = ApiError::new(Kind::InvalidArgument, "invalid_sigml", message).at(line, column);
+            AnimateError::Sigml {
+                line, column, sign, ..
+            } => {
+                let e =
+                    ApiError::new(Kind::InvalidArgument, "invalid_sigml", message).at(line, column);
                 match sign {
                     Some(s) => e.in_sign(s),
                     None => e,
                 }
             }
-            AnimateError::Hamnosys { line, column, sign, .. } => {
-                ApiError::new(Kind::InvalidArgument, "invalid_hamnosys", message)
-                    .at(line, column)
-                    .in_sign(sign)
+            AnimateError::Hamnosys {
+                line, column, sign, ..
+            } => ApiError::new(Kind::InvalidArgument, "invalid_hamnosys", message)
+                .at(line, column)
+                .in_sign(sign),
+            AnimateError::TooManySigns { .. } => {
+                ApiError::new(Kind::TooLarge, "too_many_signs", message)
             }
-            AnimateError::TooManySigns { .. } => ApiError::new(Kind::TooLarge, "too_many_signs", message),
             AnimateError::TooLong { .. } => ApiError::new(Kind::TooLarge, "clip_too_long", message),
             AnimateError::Synthesis { sign, .. } => {
                 let e = ApiError::new(Kind::InvalidArgument, "synthesis_failed", message);
@@ -67,7 +89,10 @@ impl From<AnimateError> for ApiError {
 /// and synchronous; callers run it off the async threads.
 pub fn animate(avatar: &AvatarEntry, sigml: &[u8], limits: &Limits) -> Result<Clip, AnimateError> {
     if sigml.len() > limits.max_sigml_bytes {
-        return Err(AnimateError::TooLarge { size: sigml.len(), limit: limits.max_sigml_bytes });
+        return Err(AnimateError::TooLarge {
+            size: sigml.len(),
+            limit: limits.max_sigml_bytes,
+        });
     }
     let parsed = signcast_sigml::parse(sigml);
     if let Some(d) = parsed.diagnostics.iter().find(|d| d.is_error()) {
@@ -75,7 +100,10 @@ pub fn animate(avatar: &AvatarEntry, sigml: &[u8], limits: &Limits) -> Result<Cl
     }
     let doc = &parsed.document;
     if doc.signs.len() > limits.max_signs {
-        return Err(AnimateError::TooManySigns { count: doc.signs.len(), limit: limits.max_signs });
+        return Err(AnimateError::TooManySigns {
+            count: doc.signs.len(),
+            limit: limits.max_signs,
+        });
     }
     if doc.signs.is_empty() {
         return Err(AnimateError::Sigml {
@@ -85,11 +113,17 @@ pub fn animate(avatar: &AvatarEntry, sigml: &[u8], limits: &Limits) -> Result<Cl
             message: "the document has no sign".into(),
         });
     }
-    let rig = avatar.rig().map_err(|message| AnimateError::Synthesis { sign: None, message })?;
+    let rig = avatar.rig().map_err(|message| AnimateError::Synthesis {
+        sign: None,
+        message,
+    })?;
     let options = signcast_synth::Options::default();
     let synthesis = signcast_synth::synthesize_with(doc, rig, &options);
     if let Some(f) = synthesis.failures.first() {
-        let sign = doc.signs.get(f.index).map_or(f.index, |s| s.source.sign_index);
+        let sign = doc
+            .signs
+            .get(f.index)
+            .map_or(f.index, |s| s.source.sign_index);
         return Err(AnimateError::Synthesis {
             sign: Some(sign),
             message: format!("{:?}: {}", f.gloss, f.message),
@@ -97,7 +131,10 @@ pub fn animate(avatar: &AvatarEntry, sigml: &[u8], limits: &Limits) -> Result<Cl
     }
     let clip = conform(synthesis.clip, avatar);
     if !(clip.duration <= limits.max_clip_seconds) {
-        return Err(AnimateError::TooLong { seconds: clip.duration, limit: limits.max_clip_seconds });
+        return Err(AnimateError::TooLong {
+            seconds: clip.duration,
+            limit: limits.max_clip_seconds,
+        });
     }
     Ok(clip)
 }
@@ -109,24 +146,45 @@ fn classify(sigml: &[u8], d: &signcast_sigml::Diagnostic) -> AnimateError {
     let Some(sign) = d.sign_index else {
         // No sign: the document itself. Malformed XML is the one case the tree cannot be built.
         return match tree::parse(sigml, tree::Limits::default()) {
-            Err(_) => AnimateError::Xml { line: d.line, column: d.column, message },
-            Ok(_) => AnimateError::Sigml { line: d.line, column: d.column, sign: None, message },
+            Err(_) => AnimateError::Xml {
+                line: d.line,
+                column: d.column,
+                message,
+            },
+            Ok(_) => AnimateError::Sigml {
+                line: d.line,
+                column: d.column,
+                sign: None,
+                message,
+            },
         };
     };
     // Which element the error is in: the last top-level element starting before it.
-    let in_hns = tree::parse(sigml, tree::Limits::default()).ok().is_some_and(|root| {
-        root.name == "hns_sign"
-            || root
-                .children
-                .iter()
-                .take_while(|c| c.pos.offset <= d.offset)
-                .last()
-                .is_some_and(|c| c.name == "hns_sign")
-    });
+    let in_hns = tree::parse(sigml, tree::Limits::default())
+        .ok()
+        .is_some_and(|root| {
+            root.name == "hns_sign"
+                || root
+                    .children
+                    .iter()
+                    .take_while(|c| c.pos.offset <= d.offset)
+                    .last()
+                    .is_some_and(|c| c.name == "hns_sign")
+        });
     if in_hns {
-        AnimateError::Hamnosys { line: d.line, column: d.column, sign, message }
+        AnimateError::Hamnosys {
+            line: d.line,
+            column: d.column,
+            sign,
+            message,
+        }
     } else {
-        AnimateError::Sigml { line: d.line, column: d.column, sign: Some(sign), message }
+        AnimateError::Sigml {
+            line: d.line,
+            column: d.column,
+            sign: Some(sign),
+            message,
+        }
     }
 }
 
@@ -135,7 +193,10 @@ fn classify(sigml: &[u8], d: &signcast_sigml::Diagnostic) -> AnimateError {
 fn conform(clip: Clip, avatar: &AvatarEntry) -> Clip {
     let mut bones: Vec<Option<BoneTrack>> = clip.bones.into_iter().map(Some).collect();
     let mut take_bone = |name: &str| {
-        bones.iter_mut().find(|b| b.as_ref().is_some_and(|b| b.bone == name)).and_then(Option::take)
+        bones
+            .iter_mut()
+            .find(|b| b.as_ref().is_some_and(|b| b.bone == name))
+            .and_then(Option::take)
     };
     let bone_tracks = avatar
         .bones
@@ -157,8 +218,16 @@ fn conform(clip: Clip, avatar: &AvatarEntry) -> Clip {
                 .iter_mut()
                 .find(|t| t.as_ref().is_some_and(|t| &t.morph == m))
                 .and_then(Option::take)
-                .unwrap_or_else(|| MorphTrack { morph: m.clone(), weight: Curve::constant(0.0) })
+                .unwrap_or_else(|| MorphTrack {
+                    morph: m.clone(),
+                    weight: Curve::constant(0.0),
+                })
         })
         .collect();
-    Clip { bones: bone_tracks, morphs: morph_tracks, signs: clip.signs, duration: clip.duration }
+    Clip {
+        bones: bone_tracks,
+        morphs: morph_tracks,
+        signs: clip.signs,
+        duration: clip.duration,
+    }
 }

@@ -44,7 +44,12 @@ pub struct ServeArgs {
     #[arg(long, env = "SIGNCAST_SHUTDOWN_GRACE")]
     pub shutdown_grace: Option<f64>,
     /// Bearer keys accepted on /v1/admin/*; repeatable or comma-separated. None: admin is off.
-    #[arg(long = "admin-key", env = "SIGNCAST_ADMIN_KEYS", value_delimiter = ',', hide_env_values = true)]
+    #[arg(
+        long = "admin-key",
+        env = "SIGNCAST_ADMIN_KEYS",
+        value_delimiter = ',',
+        hide_env_values = true
+    )]
     pub admin_keys: Vec<String>,
 }
 
@@ -111,17 +116,29 @@ impl Config {
         };
         let d = Limits::default();
         let limits = Limits {
-            max_sigml_bytes: args.max_sigml_bytes.or(file.max_sigml_bytes).unwrap_or(d.max_sigml_bytes),
+            max_sigml_bytes: args
+                .max_sigml_bytes
+                .or(file.max_sigml_bytes)
+                .unwrap_or(d.max_sigml_bytes),
             max_signs: args.max_signs.or(file.max_signs).unwrap_or(d.max_signs),
-            max_clip_seconds: args.max_clip_seconds.or(file.max_clip_seconds).unwrap_or(d.max_clip_seconds),
-            max_streams: args.max_streams.or(file.max_streams).unwrap_or(d.max_streams),
+            max_clip_seconds: args
+                .max_clip_seconds
+                .or(file.max_clip_seconds)
+                .unwrap_or(d.max_clip_seconds),
+            max_streams: args
+                .max_streams
+                .or(file.max_streams)
+                .unwrap_or(d.max_streams),
             request_timeout: seconds(
                 "request_timeout",
                 args.request_timeout.or(file.request_timeout),
                 d.request_timeout,
             )?,
         };
-        anyhow::ensure!(limits.max_sigml_bytes > 0, "max_sigml_bytes must be positive");
+        anyhow::ensure!(
+            limits.max_sigml_bytes > 0,
+            "max_sigml_bytes must be positive"
+        );
         anyhow::ensure!(limits.max_signs > 0, "max_signs must be positive");
         anyhow::ensure!(
             limits.max_clip_seconds.is_finite() && limits.max_clip_seconds > 0.0,
@@ -144,8 +161,14 @@ impl Config {
             "admin keys must be at least 8 characters long"
         );
         Ok(Config {
-            http: args.http.or(file.http).unwrap_or_else(|| ([127, 0, 0, 1], 8080).into()),
-            grpc: args.grpc.or(file.grpc).unwrap_or_else(|| ([127, 0, 0, 1], 50051).into()),
+            http: args
+                .http
+                .or(file.http)
+                .unwrap_or_else(|| ([127, 0, 0, 1], 8080).into()),
+            grpc: args
+                .grpc
+                .or(file.grpc)
+                .unwrap_or_else(|| ([127, 0, 0, 1], 50051).into()),
             avatar_dirs,
             limits,
             shutdown_grace: seconds(
@@ -161,8 +184,9 @@ impl Config {
 fn seconds(name: &str, value: Option<f64>, default: Duration) -> anyhow::Result<Duration> {
     match value {
         None => Ok(default),
-        Some(s) => Duration::try_from_secs_f64(s)
-            .map_err(|_| anyhow::anyhow!("{name} must be a non-negative number of seconds, got {s}")),
+        Some(s) => Duration::try_from_secs_f64(s).map_err(|_| {
+            anyhow::anyhow!("{name} must be a non-negative number of seconds, got {s}")
+        }),
     }
 }
 
@@ -207,7 +231,10 @@ mod tests {
         assert_eq!(c.limits.max_signs, 5);
         assert_eq!(c.avatar_dirs, vec![PathBuf::from("/x")]);
         std::fs::write(&file, "htp = \"1\"\n").unwrap();
-        let err = Config::resolve(ServeArgs { config: Some(file), ..ServeArgs::default() });
+        let err = Config::resolve(ServeArgs {
+            config: Some(file),
+            ..ServeArgs::default()
+        });
         assert!(format!("{:#}", err.unwrap_err()).contains("htp"));
         std::fs::remove_dir_all(dir).unwrap();
     }

@@ -43,7 +43,14 @@ pub struct ApiError {
 
 impl ApiError {
     pub fn new(kind: Kind, code: &'static str, message: impl Into<String>) -> Self {
-        Self { kind, code, message: message.into(), line: None, column: None, sign: None }
+        Self {
+            kind,
+            code,
+            message: message.into(),
+            line: None,
+            column: None,
+            sign: None,
+        }
     }
 
     pub fn invalid(message: impl Into<String>) -> Self {
@@ -51,7 +58,11 @@ impl ApiError {
     }
 
     pub fn unknown_avatar(name: &str) -> Self {
-        Self::new(Kind::NotFound, "unknown_avatar", format!("no avatar named {name:?}"))
+        Self::new(
+            Kind::NotFound,
+            "unknown_avatar",
+            format!("no avatar named {name:?}"),
+        )
     }
 
     pub fn internal(message: impl Into<String>) -> Self {
@@ -141,7 +152,9 @@ mod tests {
 
     #[test]
     fn statuses_and_details_agree() {
-        let e = ApiError::new(Kind::InvalidArgument, "invalid_sigml", "bad").at(3, 7).in_sign(1);
+        let e = ApiError::new(Kind::InvalidArgument, "invalid_sigml", "bad")
+            .at(3, 7)
+            .in_sign(1);
         assert_eq!(e.http_status(), StatusCode::BAD_REQUEST);
         let status = e.to_status();
         assert_eq!(status.code(), tonic::Code::InvalidArgument);

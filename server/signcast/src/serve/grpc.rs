@@ -4,7 +4,10 @@ use std::future::Future;
 use std::pin::Pin;
 
 use futures_util::{Stream, StreamExt};
-use signcast_proto::v1::{self, signcast_server::{Signcast, SigncastServer}};
+use signcast_proto::v1::{
+    self,
+    signcast_server::{Signcast, SigncastServer},
+};
 use tokio::net::TcpListener;
 use tokio_stream::wrappers::{ReceiverStream, TcpListenerStream};
 use tonic::{Request, Response, Status, Streaming};
@@ -23,8 +26,16 @@ pub struct Service {
     app: App,
 }
 
-pub async fn serve(app: App, listener: TcpListener, shutdown: impl Future<Output = ()>) -> Result<(), tonic::transport::Error> {
-    let decode_limit = app.limits.max_sigml_bytes.saturating_mul(2).saturating_add(64 * 1024);
+pub async fn serve(
+    app: App,
+    listener: TcpListener,
+    shutdown: impl Future<Output = ()>,
+) -> Result<(), tonic::transport::Error> {
+    let decode_limit = app
+        .limits
+        .max_sigml_bytes
+        .saturating_mul(2)
+        .saturating_add(64 * 1024);
     let timeout = app.limits.request_timeout;
     // Frames are small and time-critical: no Nagle delay (the builder's tcp_nodelay only
     // applies to listeners it binds itself).
@@ -50,7 +61,9 @@ impl Service {
             Ok(_) => tonic::Code::Ok,
             Err(e) => e.grpc_code(),
         };
-        self.app.metrics.request("grpc", route, &format!("{code:?}"));
+        self.app
+            .metrics
+            .request("grpc", route, &format!("{code:?}"));
         r.map_err(|e| e.to_status())
     }
 }
@@ -61,13 +74,22 @@ fn events(rx: tokio::sync::mpsc::Receiver<v1::StreamEvent>) -> EventStream {
 
 #[tonic::async_trait]
 impl Signcast for Service {
-    async fn list_avatars(&self, _: Request<v1::ListAvatarsRequest>) -> Result<Response<v1::ListAvatarsResponse>, Status> {
+    async fn list_avatars(
+        &self,
+        _: Request<v1::ListAvatarsRequest>,
+    ) -> Result<Response<v1::ListAvatarsResponse>, Status> {
         let reg = self.app.registry.snapshot();
         let avatars = reg.avatars.values().map(|a| a.summary()).collect();
-        self.record("ListAvatars", Ok(Response::new(v1::ListAvatarsResponse { avatars })))
+        self.record(
+            "ListAvatars",
+            Ok(Response::new(v1::ListAvatarsResponse { avatars })),
+        )
     }
 
-    async fn get_avatar(&self, req: Request<v1::GetAvatarRequest>) -> Result<Response<v1::AvatarAsset>, Status> {
+    async fn get_avatar(
+        &self,
+        req: Request<v1::GetAvatarRequest>,
+    ) -> Result<Response<v1::AvatarAsset>, Status> {
         let req = req.into_inner();
         let r = async {
             let avatar = find_avatar(&self.app, &req.name)?;
@@ -81,7 +103,10 @@ impl Signcast for Service {
         self.record("GetAvatar", r.map(Response::new))
     }
 
-    async fn animate(&self, req: Request<v1::AnimateRequest>) -> Result<Response<v1::Clip>, Status> {
+    async fn animate(
+        &self,
+        req: Request<v1::AnimateRequest>,
+    ) -> Result<Response<v1::Clip>, Status> {
         let req = req.into_inner();
         let r = async {
             let fps = check_fps(req.fps)?;
@@ -98,19 +123,30 @@ impl Signcast for Service {
 
     type StreamStream = EventStream;
 
-    async fn stream(&self, req: Request<v1::StreamRequest>) -> Result<Response<EventStream>, Status> {
+    async fn stream(
+        &self,
+        req: Request<v1::StreamRequest>,
+    ) -> Result<Response<EventStream>, Status> {
         let r = start_stream(&self.app, req.into_inner()).await;
         self.record("Stream", r.map(|rx| Response::new(events(rx))))
     }
 
     type SessionStream = EventStream;
 
-    async fn session(&self, req: Request<Streaming<v1::SessionCommand>>) -> Result<Response<EventStream>, Status> {
+    async fn session(
+        &self,
+        req: Request<Streaming<v1::SessionCommand>>,
+    ) -> Result<Response<EventStream>, Status> {
         let mut commands = req.into_inner();
         let first = match commands.next().await {
             Some(Ok(c)) => c,
             Some(Err(status)) => return Err(status),
-            None => return self.record("Session", Err(ApiError::invalid("the session sent no commands"))),
+            None => {
+                return self.record(
+                    "Session",
+                    Err(ApiError::invalid("the session sent no commands")),
+                );
+            }
         };
         let r = Session::start(&self.app, first).await;
         let (session, rx) = match r {
@@ -130,7 +166,10 @@ impl Signcast for Service {
 
     type RenderStream = RenderStream;
 
-    async fn render(&self, _: Request<v1::RenderRequest>) -> Result<Response<RenderStream>, Status> {
+    async fn render(
+        &self,
+        _: Request<v1::RenderRequest>,
+    ) -> Result<Response<RenderStream>, Status> {
         self.record(
             "Render",
             Err(ApiError::new(

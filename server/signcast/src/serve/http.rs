@@ -4,6 +4,7 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use axum::Json;
+use axum::Router;
 use axum::body::Body;
 use axum::extract::rejection::JsonRejection;
 use axum::extract::{DefaultBodyLimit, MatchedPath, Path, Query, Request, State};
@@ -11,7 +12,6 @@ use axum::http::{HeaderMap, StatusCode, header};
 use axum::middleware::{self, Next};
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
-use axum::Router;
 use serde::Deserialize;
 use tower_http::timeout::TimeoutLayer;
 use tower_http::trace::TraceLayer;
@@ -26,7 +26,11 @@ use super::wire::Plan;
 
 pub fn router(app: App) -> Router {
     // The JSON envelope and escaping can make a body larger than the SiGML it carries.
-    let body_limit = app.limits.max_sigml_bytes.saturating_mul(2).saturating_add(64 * 1024);
+    let body_limit = app
+        .limits
+        .max_sigml_bytes
+        .saturating_mul(2)
+        .saturating_add(64 * 1024);
     Router::new()
         .route("/v1/animate", post(animate))
         .route("/v1/avatars", get(list_avatars))
@@ -78,7 +82,11 @@ fn json_error(rejection: JsonRejection) -> ApiError {
         StatusCode::PAYLOAD_TOO_LARGE => Kind::TooLarge,
         _ => Kind::InvalidArgument,
     };
-    let code = if kind == Kind::TooLarge { "too_large" } else { "invalid_json" };
+    let code = if kind == Kind::TooLarge {
+        "too_large"
+    } else {
+        "invalid_json"
+    };
     ApiError::new(kind, code, rejection.body_text())
 }
 
@@ -94,7 +102,11 @@ async fn animate(
     let cas = match query.format.as_deref() {
         None | Some("json") => false,
         Some("cas") => true,
-        Some(other) => return Err(ApiError::invalid(format!("unknown format {other:?} (json or cas)"))),
+        Some(other) => {
+            return Err(ApiError::invalid(format!(
+                "unknown format {other:?} (json or cas)"
+            )));
+        }
     };
     let avatar = find_avatar(&app, &body.avatar)?;
     let clip = synthesize(&app, &avatar, body.sigml).await?;
@@ -103,10 +115,12 @@ async fn animate(
     let bytes = tokio::task::spawn_blocking(move || -> Result<Vec<u8>, ApiError> {
         let mut out = Vec::new();
         if cas {
-            signcast_clip::cas::write(&clip, fps, &mut out).map_err(|e| ApiError::internal(e.to_string()))?;
+            signcast_clip::cas::write(&clip, fps, &mut out)
+                .map_err(|e| ApiError::internal(e.to_string()))?;
         } else {
             let wire = Plan::new(clip, fps).to_proto(&name);
-            serde_json::to_writer(&mut out, &wire).map_err(|e| ApiError::internal(e.to_string()))?;
+            serde_json::to_writer(&mut out, &wire)
+                .map_err(|e| ApiError::internal(e.to_string()))?;
         }
         Ok(out)
     })
@@ -122,12 +136,16 @@ async fn list_avatars(State(app): State<App>) -> Response {
 }
 
 /// `GET /v1/avatars/{name}` (rig as JSON) and `GET /v1/avatars/{name}.glb` (binary glTF).
-async fn get_avatar(State(app): State<App>, Path(name): Path<String>) -> Result<Response, ApiError> {
+async fn get_avatar(
+    State(app): State<App>,
+    Path(name): Path<String>,
+) -> Result<Response, ApiError> {
     let (name, glb) = match name.strip_suffix(".glb") {
         Some(n) => (n.to_string(), true),
         None => (name, false),
     };
-    validate_name(&name).map_err(|why| ApiError::new(Kind::InvalidArgument, "invalid_avatar_name", why))?;
+    validate_name(&name)
+        .map_err(|why| ApiError::new(Kind::InvalidArgument, "invalid_avatar_name", why))?;
     let avatar = find_avatar(&app, &name)?;
     if glb {
         let entry = avatar.clone();
@@ -135,7 +153,11 @@ async fn get_avatar(State(app): State<App>, Path(name): Path<String>) -> Result<
             .await
             .map_err(|e| ApiError::internal(e.to_string()))?
             .map_err(|why| ApiError::new(Kind::Unimplemented, "glb_unavailable", why))?;
-        return Ok(([(header::CONTENT_TYPE, "model/gltf-binary")], Body::from(bytes.to_vec())).into_response());
+        return Ok((
+            [(header::CONTENT_TYPE, "model/gltf-binary")],
+            Body::from(bytes.to_vec()),
+        )
+            .into_response());
     }
     Ok(Json(serde_json::json!({
         "name": avatar.name,
@@ -166,7 +188,11 @@ async fn ready(State(app): State<App>) -> Response {
 }
 
 async fn metrics(State(app): State<App>) -> Response {
-    ([(header::CONTENT_TYPE, "text/plain; version=0.0.4")], app.metrics.render()).into_response()
+    (
+        [(header::CONTENT_TYPE, "text/plain; version=0.0.4")],
+        app.metrics.render(),
+    )
+        .into_response()
 }
 
 /// `POST /v1/admin/reload` with `Authorization: Bearer KEY`.
@@ -177,10 +203,18 @@ async fn reload(State(app): State<App>, headers: HeaderMap) -> Result<Response, 
         .and_then(|v| v.strip_prefix("Bearer "))
         .map(str::trim);
     let Some(key) = key else {
-        return Err(ApiError::new(Kind::Unauthenticated, "unauthenticated", "missing bearer key"));
+        return Err(ApiError::new(
+            Kind::Unauthenticated,
+            "unauthenticated",
+            "missing bearer key",
+        ));
     };
     if !app.is_admin(key) {
-        return Err(ApiError::new(Kind::Unauthenticated, "unauthenticated", "unknown admin key"));
+        return Err(ApiError::new(
+            Kind::Unauthenticated,
+            "unauthenticated",
+            "unknown admin key",
+        ));
     }
     let worker = Arc::clone(&app);
     match tokio::task::spawn_blocking(move || worker.reload()).await {

@@ -35,7 +35,8 @@ impl Histogram {
             }
         }
         self.count.fetch_add(1, Ordering::Relaxed);
-        self.sum_us.fetch_add((seconds * 1e6) as u64, Ordering::Relaxed);
+        self.sum_us
+            .fetch_add((seconds * 1e6) as u64, Ordering::Relaxed);
     }
 
     fn render(&self, name: &str, help: &str, out: &mut String) {
@@ -69,7 +70,9 @@ pub struct Metrics {
     pub frame_lateness_seconds: Histogram,
 }
 
-const SYNTH_BOUNDS: &[f64] = &[0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1.0, 5.0];
+const SYNTH_BOUNDS: &[f64] = &[
+    0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1.0, 5.0,
+];
 const LATENESS_BOUNDS: &[f64] = &[0.0005, 0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.5, 1.0];
 
 impl Default for Metrics {
@@ -91,14 +94,17 @@ impl Metrics {
     /// Count one finished request.
     pub fn request(&self, transport: &'static str, route: &str, code: &str) {
         if let Ok(mut map) = self.requests.lock() {
-            *map.entry((transport, route.to_string(), code.to_string())).or_insert(0) += 1;
+            *map.entry((transport, route.to_string(), code.to_string()))
+                .or_insert(0) += 1;
         }
     }
 
     /// The Prometheus text exposition (format 0.0.4).
     pub fn render(&self) -> String {
         let mut out = String::with_capacity(4096);
-        out.push_str("# HELP signcast_requests_total Requests by transport, route and status code.\n");
+        out.push_str(
+            "# HELP signcast_requests_total Requests by transport, route and status code.\n",
+        );
         out.push_str("# TYPE signcast_requests_total counter\n");
         let mut errors = BTreeMap::new();
         if let Ok(map) = self.requests.lock() {
@@ -114,11 +120,15 @@ impl Metrics {
                     _ => code != "OK",
                 };
                 if failed {
-                    *errors.entry((*transport, route.clone(), code.clone())).or_insert(0) += n;
+                    *errors
+                        .entry((*transport, route.clone(), code.clone()))
+                        .or_insert(0) += n;
                 }
             }
         }
-        out.push_str("# HELP signcast_errors_total Failed requests by transport, route and status code.\n");
+        out.push_str(
+            "# HELP signcast_errors_total Failed requests by transport, route and status code.\n",
+        );
         out.push_str("# TYPE signcast_errors_total counter\n");
         for ((transport, route, code), n) in errors {
             let _ = writeln!(
@@ -135,9 +145,27 @@ impl Metrics {
                 v.load(Ordering::Relaxed)
             );
         };
-        gauge(&mut out, "signcast_active_streams", "gauge", "Streams running now.", &self.active_streams);
-        gauge(&mut out, "signcast_streams_total", "counter", "Streams started.", &self.streams_started);
-        gauge(&mut out, "signcast_frames_sent_total", "counter", "Frames handed to clients.", &self.frames_sent);
+        gauge(
+            &mut out,
+            "signcast_active_streams",
+            "gauge",
+            "Streams running now.",
+            &self.active_streams,
+        );
+        gauge(
+            &mut out,
+            "signcast_streams_total",
+            "counter",
+            "Streams started.",
+            &self.streams_started,
+        );
+        gauge(
+            &mut out,
+            "signcast_frames_sent_total",
+            "counter",
+            "Frames handed to clients.",
+            &self.frames_sent,
+        );
         gauge(
             &mut out,
             "signcast_frames_skipped_total",
@@ -167,7 +195,9 @@ impl Metrics {
 }
 
 fn escape(v: &str) -> String {
-    v.replace('\\', "\\\\").replace('"', "\\\"").replace('\n', "\\n")
+    v.replace('\\', "\\\\")
+        .replace('"', "\\\"")
+        .replace('\n', "\\n")
 }
 
 #[cfg(test)]
@@ -184,10 +214,18 @@ mod tests {
         m.synthesis_seconds.observe(0.003);
         m.synthesis_seconds.observe(0.2);
         let text = m.render();
-        assert!(text.contains("signcast_requests_total{transport=\"http\",route=\"/v1/animate\",code=\"200\"} 2"));
-        assert!(text.contains("signcast_errors_total{transport=\"http\",route=\"/v1/animate\",code=\"400\"} 1"));
-        assert!(text.contains("signcast_errors_total{transport=\"grpc\",route=\"Animate\",code=\"NotFound\"} 1"));
-        assert!(!text.contains("signcast_errors_total{transport=\"http\",route=\"/v1/animate\",code=\"200\"}"));
+        assert!(text.contains(
+            "signcast_requests_total{transport=\"http\",route=\"/v1/animate\",code=\"200\"} 2"
+        ));
+        assert!(text.contains(
+            "signcast_errors_total{transport=\"http\",route=\"/v1/animate\",code=\"400\"} 1"
+        ));
+        assert!(text.contains(
+            "signcast_errors_total{transport=\"grpc\",route=\"Animate\",code=\"NotFound\"} 1"
+        ));
+        assert!(!text.contains(
+            "signcast_errors_total{transport=\"http\",route=\"/v1/animate\",code=\"200\"}"
+        ));
         assert!(text.contains("signcast_synthesis_seconds_bucket{le=\"0.005\"} 1"));
         assert!(text.contains("signcast_synthesis_seconds_bucket{le=\"0.25\"} 2"));
         assert!(text.contains("signcast_synthesis_seconds_count 2"));

@@ -51,7 +51,9 @@ pub type App = Arc<AppState>;
 impl AppState {
     /// Whether `key` is one of the admin keys (compared in constant time per key).
     pub fn is_admin(&self, key: &str) -> bool {
-        self.admin_keys.iter().fold(false, |found, k| found | constant_time_eq(k.as_bytes(), key.as_bytes()))
+        self.admin_keys.iter().fold(false, |found, k| {
+            found | constant_time_eq(k.as_bytes(), key.as_bytes())
+        })
     }
 
     /// Reload the avatar folders; the old registry stays if loading fails.
@@ -100,9 +102,15 @@ async fn serve(config: Config) -> anyhow::Result<()> {
     let http_addr = http_listener.local_addr()?;
     let grpc_addr = grpc_listener.local_addr()?;
     // One parseable line on stdout, for scripts and tests that start on port 0.
-    println!("signcast serve: http={http_addr} grpc={grpc_addr} avatars={}", names.join(","));
+    println!(
+        "signcast serve: http={http_addr} grpc={grpc_addr} avatars={}",
+        names.join(",")
+    );
     let _ = std::io::stdout().flush();
-    tracing::info!("serving {} avatars on http://{http_addr} and grpc://{grpc_addr}", names.len());
+    tracing::info!(
+        "serving {} avatars on http://{http_addr} and grpc://{grpc_addr}",
+        names.len()
+    );
 
     let draining = |mut rx: watch::Receiver<Phase>| async move {
         let _ = rx.wait_for(|p| *p != Phase::Running).await;
@@ -116,10 +124,14 @@ async fn serve(config: Config) -> anyhow::Result<()> {
             }),
             router,
         )
-            .with_graceful_shutdown(draining(phase_rx.clone()))
-            .into_future(),
+        .with_graceful_shutdown(draining(phase_rx.clone()))
+        .into_future(),
     );
-    let grpc_server = tokio::spawn(grpc::serve(app.clone(), grpc_listener, draining(phase_rx.clone())));
+    let grpc_server = tokio::spawn(grpc::serve(
+        app.clone(),
+        grpc_listener,
+        draining(phase_rx.clone()),
+    ));
     tokio::spawn(reload_on_hangup(app.clone()));
 
     wait_for_shutdown_signal().await;
@@ -130,22 +142,34 @@ async fn serve(config: Config) -> anyhow::Result<()> {
     );
     let _ = phase_tx.send(Phase::Draining);
     let deadline = tokio::time::Instant::now() + config.shutdown_grace;
-    while app.metrics.active_streams.load(Ordering::Relaxed) > 0 && tokio::time::Instant::now() < deadline {
+    while app.metrics.active_streams.load(Ordering::Relaxed) > 0
+        && tokio::time::Instant::now() < deadline
+    {
         tokio::time::sleep(Duration::from_millis(20)).await;
     }
     let _ = phase_tx.send(Phase::Stop);
     let stop_deadline = tokio::time::Instant::now() + Duration::from_secs(2);
-    while app.metrics.active_streams.load(Ordering::Relaxed) > 0 && tokio::time::Instant::now() < stop_deadline {
+    while app.metrics.active_streams.load(Ordering::Relaxed) > 0
+        && tokio::time::Instant::now() < stop_deadline
+    {
         tokio::time::sleep(Duration::from_millis(20)).await;
     }
     let http_done = async { http_server.await.map(|r| r.map_err(|e| e.to_string())) };
     let grpc_done = async { grpc_server.await.map(|r| r.map_err(|e| e.to_string())) };
-    for (name, server) in [("HTTP", Box::pin(http_done) as std::pin::Pin<Box<dyn Future<Output = _> + Send>>), ("gRPC", Box::pin(grpc_done))] {
+    for (name, server) in [
+        (
+            "HTTP",
+            Box::pin(http_done) as std::pin::Pin<Box<dyn Future<Output = _> + Send>>,
+        ),
+        ("gRPC", Box::pin(grpc_done)),
+    ] {
         match tokio::time::timeout(Duration::from_secs(2), server).await {
             Ok(Ok(Ok(()))) => {}
             Ok(Ok(Err(e))) => tracing::warn!("{name} server: {e}"),
             Ok(Err(e)) => tracing::warn!("{name} server task: {e}"),
-            Err(_) => tracing::warn!("{name} server: connections still open after the deadline; closing"),
+            Err(_) => {
+                tracing::warn!("{name} server: connections still open after the deadline; closing")
+            }
         }
     }
     tracing::info!("stopped");
@@ -178,14 +202,17 @@ async fn wait_for_shutdown_signal() {
 async fn reload_on_hangup(app: App) {
     #[cfg(unix)]
     {
-        let Ok(mut hup) = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::hangup()) else {
+        let Ok(mut hup) = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::hangup())
+        else {
             return;
         };
         while hup.recv().await.is_some() {
             let app = app.clone();
             match tokio::task::spawn_blocking(move || app.reload()).await {
                 Ok(Ok(n)) => tracing::info!("SIGHUP: {n} avatars loaded"),
-                Ok(Err(e)) => tracing::error!("SIGHUP: reload failed, keeping the old avatars: {e:#}"),
+                Ok(Err(e)) => {
+                    tracing::error!("SIGHUP: reload failed, keeping the old avatars: {e:#}")
+                }
                 Err(e) => tracing::error!("SIGHUP: reload task failed: {e}"),
             }
         }

@@ -54,12 +54,21 @@ impl AvatarEntry {
             .collect();
         let morphs = avatar.cas_morph_ids();
         let rig = signcast_synth::Rig::new(&avatar.asd, &avatar.config).map_err(|e| e.to_string());
-        Self { name, avatar, bones, morphs, rig, glb: OnceLock::new() }
+        Self {
+            name,
+            avatar,
+            bones,
+            morphs,
+            rig,
+            glb: OnceLock::new(),
+        }
     }
 
     /// The synthesis rig, or why the avatar cannot sign.
     pub fn rig(&self) -> Result<&signcast_synth::Rig, String> {
-        self.rig.as_ref().map_err(|e| format!("avatar {:?} cannot sign: {e}", self.name))
+        self.rig
+            .as_ref()
+            .map_err(|e| format!("avatar {:?} cannot sign: {e}", self.name))
     }
 
     /// The avatar as binary glTF, or why there is none.
@@ -77,7 +86,11 @@ impl AvatarEntry {
     }
 
     pub fn to_proto(&self, with_glb: bool) -> Result<v1::AvatarAsset, String> {
-        let glb = if with_glb { self.glb()?.to_vec() } else { Vec::new() };
+        let glb = if with_glb {
+            self.glb()?.to_vec()
+        } else {
+            Vec::new()
+        };
         Ok(v1::AvatarAsset {
             name: self.name.clone(),
             bones: self
@@ -96,8 +109,14 @@ impl AvatarEntry {
     }
 }
 
-fn export_glb(_avatar: &Avatar) -> Result<Arc<[u8]>, String> {
-    Err("glb export is not available yet in signcast-avatar".into())
+fn export_glb(avatar: &Avatar) -> Result<Arc<[u8]>, String> {
+    let opts = signcast_avatar::gltf_export::ExportOptions {
+        metres_per_unit: Some(avatar.asd.scale),
+        name: avatar.name.clone(),
+    };
+    signcast_avatar::gltf_export::to_glb(&avatar.def, Some(&avatar.texture.png), &opts)
+        .map(Arc::from)
+        .map_err(|e| format!("avatar {:?}: glb export failed: {e}", avatar.name))
 }
 
 /// All avatars, by name.
@@ -138,7 +157,10 @@ impl Registry {
                     continue;
                 }
                 if reg.avatars.contains_key(&name) {
-                    reg.skipped.push(format!("{}: a previous folder already has {name:?}", sub.display()));
+                    reg.skipped.push(format!(
+                        "{}: a previous folder already has {name:?}",
+                        sub.display()
+                    ));
                     continue;
                 }
                 let common = common.is_file().then_some(common.as_path());
@@ -159,7 +181,11 @@ impl Registry {
             anyhow::bail!(
                 "no avatar could be loaded from {} (each must hold avatar folders plus COMMON/){}",
                 list.join(", "),
-                if reg.skipped.is_empty() { String::new() } else { format!(": {}", reg.skipped.join("; ")) }
+                if reg.skipped.is_empty() {
+                    String::new()
+                } else {
+                    format!(": {}", reg.skipped.join("; "))
+                }
             );
         }
         Ok(reg)
@@ -178,12 +204,21 @@ fn looks_like_avatar(dir: &Path) -> bool {
 /// starting with a letter or digit, at most 64 characters. This rules out `..`, `/`, `\`,
 /// `%` and anything else a path or URL could be tricked with.
 pub fn validate_name(name: &str) -> Result<(), &'static str> {
-    let ok_first = name.chars().next().is_some_and(|c| c.is_ascii_alphanumeric());
+    let ok_first = name
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_ascii_alphanumeric());
     if name.is_empty() || name.len() > 64 {
         return Err("avatar names must have 1 to 64 characters");
     }
-    if !ok_first || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
-        return Err("avatar names may only hold ASCII letters, digits, '_' and '-', starting with a letter or digit");
+    if !ok_first
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+    {
+        return Err(
+            "avatar names may only hold ASCII letters, digits, '_' and '-', starting with a letter or digit",
+        );
     }
     Ok(())
 }
@@ -197,7 +232,10 @@ pub struct Shared {
 
 impl Shared {
     pub fn new(registry: Registry, dirs: Vec<PathBuf>) -> Self {
-        Self { current: RwLock::new(Arc::new(registry)), dirs }
+        Self {
+            current: RwLock::new(Arc::new(registry)),
+            dirs,
+        }
     }
 
     pub fn snapshot(&self) -> Arc<Registry> {
@@ -227,7 +265,19 @@ mod tests {
         for good in ["anna", "Anna_2", "robot-boy", "x"] {
             assert!(validate_name(good).is_ok(), "{good}");
         }
-        for bad in ["", "..", "../etc", "a/b", "a\\b", ".hidden", "-x", "a b", "anna%2f", "é", &"a".repeat(65)] {
+        for bad in [
+            "",
+            "..",
+            "../etc",
+            "a/b",
+            "a\\b",
+            ".hidden",
+            "-x",
+            "a b",
+            "anna%2f",
+            "é",
+            &"a".repeat(65),
+        ] {
             assert!(validate_name(bad).is_err(), "{bad}");
         }
     }
@@ -236,7 +286,9 @@ mod tests {
     fn an_empty_folder_is_a_clear_error() {
         let dir = std::env::temp_dir().join(format!("signcast-empty-{}", std::process::id()));
         std::fs::create_dir_all(dir.join("COMMON")).unwrap();
-        let err = Registry::load(std::slice::from_ref(&dir)).unwrap_err().to_string();
+        let err = Registry::load(std::slice::from_ref(&dir))
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("no avatar could be loaded"), "{err}");
         assert!(Registry::load(&[dir.join("missing")]).is_err());
         std::fs::remove_dir_all(dir).unwrap();

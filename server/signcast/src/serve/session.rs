@@ -16,12 +16,20 @@ use super::registry::AvatarEntry;
 use super::streaming::{self, Control, Options, Phase, Slot, Spec};
 
 /// Synthesise `sigml` for `avatar` on a blocking thread, within the request timeout.
-pub async fn synthesize(app: &App, avatar: &Arc<AvatarEntry>, sigml: String) -> Result<Arc<Clip>, ApiError> {
+pub async fn synthesize(
+    app: &App,
+    avatar: &Arc<AvatarEntry>,
+    sigml: String,
+) -> Result<Arc<Clip>, ApiError> {
     if sigml.len() > app.limits.max_sigml_bytes {
         return Err(ApiError::new(
             Kind::TooLarge,
             "too_large",
-            format!("the SiGML document is {} bytes, more than the limit of {}", sigml.len(), app.limits.max_sigml_bytes),
+            format!(
+                "the SiGML document is {} bytes, more than the limit of {}",
+                sigml.len(),
+                app.limits.max_sigml_bytes
+            ),
         ));
     }
     let limits = app.limits;
@@ -30,33 +38,55 @@ pub async fn synthesize(app: &App, avatar: &Arc<AvatarEntry>, sigml: String) -> 
     let job = tokio::task::spawn_blocking(move || animate(&entry, sigml.as_bytes(), &limits));
     let result = tokio::time::timeout(app.limits.request_timeout, job)
         .await
-        .map_err(|_| ApiError::new(Kind::Timeout, "timeout", "synthesis took longer than the request timeout"))?
+        .map_err(|_| {
+            ApiError::new(
+                Kind::Timeout,
+                "timeout",
+                "synthesis took longer than the request timeout",
+            )
+        })?
         .map_err(|e| ApiError::internal(format!("synthesis task failed: {e}")))?;
-    app.metrics.synthesis_seconds.observe(started.elapsed().as_secs_f64());
+    app.metrics
+        .synthesis_seconds
+        .observe(started.elapsed().as_secs_f64());
     Ok(Arc::new(result?))
 }
 
 pub fn find_avatar(app: &App, name: &str) -> Result<Arc<AvatarEntry>, ApiError> {
-    app.registry.snapshot().get(name).cloned().ok_or_else(|| ApiError::unknown_avatar(name))
+    app.registry
+        .snapshot()
+        .get(name)
+        .cloned()
+        .ok_or_else(|| ApiError::unknown_avatar(name))
 }
 
 /// A stream slot, or RESOURCE_EXHAUSTED / UNAVAILABLE.
 pub fn take_slot(app: &App) -> Result<Slot, ApiError> {
     if *app.phase.borrow() != Phase::Running {
-        return Err(ApiError::new(Kind::Unavailable, "shutting_down", "the server is shutting down"));
+        return Err(ApiError::new(
+            Kind::Unavailable,
+            "shutting_down",
+            "the server is shutting down",
+        ));
     }
     let permit = app.streams.clone().try_acquire_owned().map_err(|_| {
         ApiError::new(
             Kind::Exhausted,
             "too_many_streams",
-            format!("all {} stream slots are in use; try again later", app.limits.max_streams),
+            format!(
+                "all {} stream slots are in use; try again later",
+                app.limits.max_streams
+            ),
         )
     })?;
     Ok(Slot::new(permit, app.metrics.clone()))
 }
 
 /// A one-shot stream: the whole document, then `end`.
-pub async fn start_stream(app: &App, req: v1::StreamRequest) -> Result<mpsc::Receiver<v1::StreamEvent>, ApiError> {
+pub async fn start_stream(
+    app: &App,
+    req: v1::StreamRequest,
+) -> Result<mpsc::Receiver<v1::StreamEvent>, ApiError> {
     let options = Options::from_proto(req.options.as_ref())?;
     let avatar = find_avatar(app, &req.avatar)?;
     let slot = take_slot(app)?;
@@ -83,9 +113,14 @@ pub struct Session {
 
 impl Session {
     /// Start from the first command, which must be `start`.
-    pub async fn start(app: &App, first: v1::SessionCommand) -> Result<(Session, mpsc::Receiver<v1::StreamEvent>), ApiError> {
+    pub async fn start(
+        app: &App,
+        first: v1::SessionCommand,
+    ) -> Result<(Session, mpsc::Receiver<v1::StreamEvent>), ApiError> {
         let Some(Command::Start(start)) = first.command else {
-            return Err(ApiError::invalid("the first session command must be `start`"));
+            return Err(ApiError::invalid(
+                "the first session command must be `start`",
+            ));
         };
         let options = Options::from_proto(start.options.as_ref())?;
         let avatar = find_avatar(app, &start.avatar)?;
@@ -106,7 +141,14 @@ impl Session {
             slot,
         };
         let events = streaming::spawn(spec, Some(control_rx));
-        Ok((Session { app: app.clone(), avatar, control }, events))
+        Ok((
+            Session {
+                app: app.clone(),
+                avatar,
+                control,
+            },
+            events,
+        ))
     }
 
     /// Report an error in the stream, in order with its events.
@@ -118,10 +160,16 @@ impl Session {
     pub async fn command(&self, cmd: v1::SessionCommand) -> Result<(), ()> {
         let control = match cmd.command {
             None => Control::Error(ApiError::invalid("empty session command")),
-            Some(Command::Start(_)) => Control::Error(ApiError::invalid("the session has already started")),
+            Some(Command::Start(_)) => {
+                Control::Error(ApiError::invalid("the session has already started"))
+            }
             Some(Command::Enqueue(e)) => {
                 if *self.app.phase.borrow() != Phase::Running {
-                    Control::Error(ApiError::new(Kind::Unavailable, "shutting_down", "the server is shutting down"))
+                    Control::Error(ApiError::new(
+                        Kind::Unavailable,
+                        "shutting_down",
+                        "the server is shutting down",
+                    ))
                 } else {
                     match synthesize(&self.app, &self.avatar, e.sigml).await {
                         Ok(clip) => Control::Enqueue(clip),

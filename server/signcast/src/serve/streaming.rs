@@ -75,7 +75,9 @@ pub fn check_fps(fps: f32) -> Result<f32, ApiError> {
     } else if fps.is_finite() && fps > 0.0 && fps <= 240.0 {
         Ok(fps)
     } else {
-        Err(ApiError::invalid(format!("fps must be within (0, 240], got {fps}")))
+        Err(ApiError::invalid(format!(
+            "fps must be within (0, 240], got {fps}"
+        )))
     }
 }
 
@@ -86,7 +88,9 @@ pub fn check_speed(speed: f32) -> Result<f32, ApiError> {
     } else if speed.is_finite() && (0.0625..=16.0).contains(&speed) {
         Ok(speed)
     } else {
-        Err(ApiError::invalid(format!("speed must be within [0.0625, 16], got {speed}")))
+        Err(ApiError::invalid(format!(
+            "speed must be within [0.0625, 16], got {speed}"
+        )))
     }
 }
 
@@ -114,7 +118,10 @@ impl Slot {
     pub fn new(permit: OwnedSemaphorePermit, metrics: Arc<Metrics>) -> Self {
         metrics.active_streams.fetch_add(1, Ordering::Relaxed);
         metrics.streams_started.fetch_add(1, Ordering::Relaxed);
-        Self { _permit: permit, metrics }
+        Self {
+            _permit: permit,
+            metrics,
+        }
     }
 }
 
@@ -138,7 +145,10 @@ pub struct Spec {
 }
 
 /// Start a stream task; returns the receiving end of its bounded event queue.
-pub fn spawn(spec: Spec, control: Option<mpsc::Receiver<Control>>) -> mpsc::Receiver<v1::StreamEvent> {
+pub fn spawn(
+    spec: Spec,
+    control: Option<mpsc::Receiver<Control>>,
+) -> mpsc::Receiver<v1::StreamEvent> {
     let cap = match spec.options.mode {
         v1::Mode::Paced => PACED_QUEUE,
         v1::Mode::Burst => BURST_QUEUE,
@@ -173,7 +183,11 @@ struct Clock {
 
 impl Clock {
     fn time(&self, now: Instant) -> f32 {
-        self.base_time + now.saturating_duration_since(self.base_instant).as_secs_f32() * self.speed
+        self.base_time
+            + now
+                .saturating_duration_since(self.base_instant)
+                .as_secs_f32()
+                * self.speed
     }
 
     /// The instant clip time `t` is reached.
@@ -230,7 +244,11 @@ impl Task {
             header: Some(spec.header),
             queue: spec.clips.into(),
             playing: None,
-            clock: Clock { base_instant: Instant::now(), base_time: 0.0, speed: spec.options.speed },
+            clock: Clock {
+                base_instant: Instant::now(),
+                base_time: 0.0,
+                speed: spec.options.speed,
+            },
             paused: false,
             close_when_idle: spec.close_when_idle,
             clips_started: 0,
@@ -334,26 +352,44 @@ impl Task {
         let plan = Plan::new(clip, self.options.fps);
         let clip_no = self.clips_started;
         self.clips_started += 1;
-        self.pending.push_back(event(Event::ClipStart(plan.clip_start(clip_no))));
+        self.pending
+            .push_back(event(Event::ClipStart(plan.clip_start(clip_no))));
         self.clock.rebase(Instant::now(), 0.0);
-        self.playing = Some(Playing { clip_no, plan, next: 0, started: 0, ended: 0, key_sent: false });
+        self.playing = Some(Playing {
+            clip_no,
+            plan,
+            next: 0,
+            started: 0,
+            ended: 0,
+            key_sent: false,
+        });
     }
 
     /// Sign marks due by clip time `t`, in time order.
     fn marks_until(&mut self, t: f32, all: bool) {
-        let Some(p) = self.playing.as_mut() else { return };
+        let Some(p) = self.playing.as_mut() else {
+            return;
+        };
         let signs = &p.plan.clip.signs;
         loop {
             let next_start = signs.get(p.started).filter(|s| all || s.start <= t);
-            let next_end = signs.get(p.ended).filter(|s| (all || s.end <= t) && p.ended < p.started);
+            let next_end = signs
+                .get(p.ended)
+                .filter(|s| (all || s.end <= t) && p.ended < p.started);
             let (kind, i) = match (next_start, next_end) {
-                (_, Some(e)) if next_start.is_none_or(|s| e.end <= s.start) => (v1::sign_mark::Kind::End, p.ended),
+                (_, Some(e)) if next_start.is_none_or(|s| e.end <= s.start) => {
+                    (v1::sign_mark::Kind::End, p.ended)
+                }
                 (Some(_), _) => (v1::sign_mark::Kind::Start, p.started),
                 (None, None) => break,
                 (None, Some(_)) => (v1::sign_mark::Kind::End, p.ended),
             };
             let Some(s) = signs.get(i) else { break };
-            let time = if kind == v1::sign_mark::Kind::Start { s.start } else { s.end };
+            let time = if kind == v1::sign_mark::Kind::Start {
+                s.start
+            } else {
+                s.end
+            };
             self.pending.push_back(event(Event::Sign(v1::SignMark {
                 kind: kind as i32,
                 clip: p.clip_no,
@@ -371,9 +407,13 @@ impl Task {
 
     /// End marks for the signs that have started and not ended.
     fn close_open_signs(&mut self) {
-        let Some(p) = self.playing.as_mut() else { return };
+        let Some(p) = self.playing.as_mut() else {
+            return;
+        };
         while p.ended < p.started {
-            let Some(s) = p.plan.clip.signs.get(p.ended) else { break };
+            let Some(s) = p.plan.clip.signs.get(p.ended) else {
+                break;
+            };
             self.pending.push_back(event(Event::Sign(v1::SignMark {
                 kind: v1::sign_mark::Kind::End as i32,
                 clip: p.clip_no,
@@ -396,7 +436,9 @@ impl Task {
         let batch = self.options.batch.max(1);
         let mut frames = Vec::with_capacity(batch);
         while frames.len() < batch {
-            let Some(p) = self.playing.as_ref() else { break };
+            let Some(p) = self.playing.as_ref() else {
+                break;
+            };
             if p.next >= p.plan.frame_count {
                 break;
             }
@@ -406,10 +448,14 @@ impl Task {
             if self.pending.len() > before && !frames.is_empty() {
                 // Keep marks in order with frames: send what we have first.
                 let marks: Vec<_> = self.pending.drain(before..).collect();
-                self.pending.push_back(event(Event::Frames(v1::FrameBatch { frames: std::mem::take(&mut frames) })));
+                self.pending.push_back(event(Event::Frames(v1::FrameBatch {
+                    frames: std::mem::take(&mut frames),
+                })));
                 self.pending.extend(marks);
             }
-            let Some(p) = self.playing.as_mut() else { break };
+            let Some(p) = self.playing.as_mut() else {
+                break;
+            };
             let key = !p.key_sent;
             frames.push(p.plan.frame(p.clip_no, p.next, key, &mut self.pose));
             p.key_sent = true;
@@ -418,9 +464,14 @@ impl Task {
             self.metrics.frames_sent.fetch_add(1, Ordering::Relaxed);
         }
         if !frames.is_empty() {
-            self.pending.push_back(event(Event::Frames(v1::FrameBatch { frames })));
+            self.pending
+                .push_back(event(Event::Frames(v1::FrameBatch { frames })));
         }
-        if self.playing.as_ref().is_some_and(|p| p.next >= p.plan.frame_count) {
+        if self
+            .playing
+            .as_ref()
+            .is_some_and(|p| p.next >= p.plan.frame_count)
+        {
             self.end_clip();
         }
     }
@@ -428,7 +479,9 @@ impl Task {
     /// Paced: the frame now due, offered without waiting. Returns a reason to end the stream.
     fn paced_step(&mut self) -> Option<v1::end::Reason> {
         let now = Instant::now();
-        let Some(p) = self.playing.as_mut() else { return None };
+        let Some(p) = self.playing.as_mut() else {
+            return None;
+        };
         if p.next >= p.plan.frame_count {
             self.end_clip();
             return None;
@@ -436,7 +489,8 @@ impl Task {
         // If this task woke late, frames that are already past are dropped so the stream
         // keeps wall-clock time.
         let t_now = self.clock.time(now);
-        let latest = ((t_now * p.plan.fps + 1e-3).floor().max(0.0) as usize).min(p.plan.frame_count - 1);
+        let latest =
+            ((t_now * p.plan.fps + 1e-3).floor().max(0.0) as usize).min(p.plan.frame_count - 1);
         let index = latest.max(p.next);
         let overdue = index - p.next;
         let due_at = self.clock.instant(p.plan.time(index));
@@ -446,7 +500,9 @@ impl Task {
         let t = p.plan.time(index);
         p.next = index + 1;
         self.marks_until(t, false);
-        let Some(p) = self.playing.as_mut() else { return None };
+        let Some(p) = self.playing.as_mut() else {
+            return None;
+        };
         let key = !p.key_sent;
         let frame = p.plan.frame(p.clip_no, index, key, &mut self.pose);
         let clip_no = p.clip_no;
@@ -465,7 +521,9 @@ impl Task {
             }
         }
         let sent = self.pending.is_empty()
-            && match self.out.try_send(event(Event::Frames(v1::FrameBatch { frames: vec![frame] }))) {
+            && match self.out.try_send(event(Event::Frames(v1::FrameBatch {
+                frames: vec![frame],
+            }))) {
                 Ok(()) => true,
                 Err(mpsc::error::TrySendError::Full(_)) => false,
                 Err(mpsc::error::TrySendError::Closed(_)) => return Some(v1::end::Reason::Closed),
@@ -482,7 +540,9 @@ impl Task {
         }
         if skipped > 0 {
             self.frames_skipped += skipped;
-            self.metrics.frames_skipped.fetch_add(skipped, Ordering::Relaxed);
+            self.metrics
+                .frames_skipped
+                .fetch_add(skipped, Ordering::Relaxed);
         }
         if !sent && !self.lagging {
             self.lagging = true;
@@ -547,7 +607,8 @@ impl Task {
                     // The sign playing now ends here; marks between the old and the new
                     // position are not replayed.
                     let t = t.clamp(0.0, p.plan.clip.duration);
-                    let next = ((t * p.plan.fps - 1e-3).ceil().max(0.0) as usize).min(p.plan.frame_count);
+                    let next =
+                        ((t * p.plan.fps - 1e-3).ceil().max(0.0) as usize).min(p.plan.frame_count);
                     let t = p.plan.time(next);
                     self.close_open_signs();
                     if let Some(p) = self.playing.as_mut() {
@@ -563,7 +624,11 @@ impl Task {
                 self.state_event();
             }
             Control::Speed(s) => {
-                let t = if self.paused { self.clock.base_time } else { self.clock.time(now) };
+                let t = if self.paused {
+                    self.clock.base_time
+                } else {
+                    self.clock.time(now)
+                };
                 self.clock.rebase(now, t);
                 self.clock.speed = s;
                 self.state_event();
@@ -610,8 +675,157 @@ pub fn header_for(avatar: &super::registry::AvatarEntry, options: &Options) -> v
         signs: Vec::new(),
         duration: 0.0,
     };
-    let mut h = wire::header(&avatar.name, &template, options.fps, options.speed, options.mode);
+    let mut h = wire::header(
+        &avatar.name,
+        &template,
+        options.fps,
+        options.speed,
+        options.mode,
+    );
     h.bones = avatar.bones.iter().map(|b| b.name.clone()).collect();
     h.morphs = avatar.morphs.clone();
     h
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::{Quat, Vec3};
+    use signcast_clip::{BoneTrack, Curve, SignSpan};
+    use tokio::sync::Semaphore;
+
+    fn clip(seconds: f32) -> Arc<Clip> {
+        Arc::new(Clip {
+            bones: vec![
+                BoneTrack { bone: "ROOT".into(), rest_translation: Vec3::ZERO, rotation: Curve::constant(Quat::IDENTITY) },
+                BoneTrack {
+                    bone: "RWRI".into(),
+                    rest_translation: Vec3::Y,
+                    rotation: Curve::new(vec![0.0, seconds], vec![Quat::IDENTITY, Quat::from_rotation_x(1.0)]).unwrap(),
+                },
+            ],
+            morphs: Vec::new(),
+            signs: vec![
+                SignSpan { gloss: "a".into(), start: 0.0, end: seconds / 2.0 },
+                SignSpan { gloss: "b".into(), start: seconds / 2.0, end: seconds },
+            ],
+            duration: seconds,
+        })
+    }
+
+    fn spec(mode: v1::Mode, on_lag: v1::LagPolicy, clips: Vec<Arc<Clip>>) -> (Spec, watch::Sender<Phase>, Arc<Metrics>) {
+        let metrics = Arc::new(Metrics::default());
+        let (phase_tx, phase) = watch::channel(Phase::Running);
+        let permit = Arc::new(Semaphore::new(1)).try_acquire_owned().unwrap();
+        let options = Options { mode, fps: 25.0, speed: 1.0, on_lag, batch: 10 };
+        let spec = Spec {
+            header: v1::StreamHeader::default(),
+            options,
+            clips,
+            close_when_idle: true,
+            metrics: metrics.clone(),
+            phase,
+            slot: Slot::new(permit, metrics.clone()),
+        };
+        (spec, phase_tx, metrics)
+    }
+
+    async fn all(mut rx: mpsc::Receiver<v1::StreamEvent>) -> Vec<Event> {
+        let mut out = Vec::new();
+        while let Some(ev) = rx.recv().await {
+            out.push(ev.event.unwrap());
+        }
+        out
+    }
+
+    #[tokio::test]
+    async fn burst_sends_every_frame_with_marks_in_order() {
+        let (spec, _phase, metrics) = spec(v1::Mode::Burst, v1::LagPolicy::Skip, vec![clip(1.0), clip(0.4)]);
+        let events = all(spawn(spec, None)).await;
+        let mut frames = Vec::new();
+        let mut marks = Vec::new();
+        let mut clips = 0;
+        for e in &events {
+            match e {
+                Event::ClipStart(_) => clips += 1,
+                Event::Frames(b) => frames.extend(b.frames.iter().map(|f| (f.clip, f.index, f.key, f.rotations.len()))),
+                Event::Sign(m) => marks.push((m.clip, m.kind, m.sign, frames.len())),
+                _ => {}
+            }
+        }
+        assert!(matches!(events.first(), Some(Event::Header(_))));
+        assert!(matches!(events.last(), Some(Event::End(e)) if e.reason == v1::end::Reason::Completed as i32 && e.frames_sent == 35));
+        assert_eq!(clips, 2);
+        assert_eq!(frames.len(), 25 + 10);
+        // Every clip starts with a key frame of all bones, then only the moving one.
+        assert_eq!(frames[0], (0, 0, true, 2));
+        assert_eq!(frames[1], (0, 1, false, 1));
+        assert_eq!(frames[25], (1, 0, true, 2));
+        // Sign b of clip 0 starts just before frame 13 (t = 0.52 ≥ 0.5) is sent.
+        let (s, e) = (v1::sign_mark::Kind::Start as i32, v1::sign_mark::Kind::End as i32);
+        assert_eq!(&marks[..4], &[(0, s, 0, 0), (0, e, 0, 13), (0, s, 1, 13), (0, e, 1, 25)]);
+        assert_eq!(metrics.active_streams.load(Ordering::Relaxed), 0, "the slot is released");
+    }
+
+    #[tokio::test]
+    async fn paced_client_that_stops_reading_lags_and_ends_by_option() {
+        let (spec, _phase, metrics) = spec(v1::Mode::Paced, v1::LagPolicy::End, vec![clip(10.0)]);
+        let mut rx = spawn(spec, None);
+        // Read nothing for longer than the queue lasts at 25 fps.
+        tokio::time::sleep(Duration::from_millis(1200)).await;
+        let mut events = Vec::new();
+        while let Some(ev) = rx.recv().await {
+            events.push(ev.event.unwrap());
+        }
+        let frames: usize = events.iter().map(|e| if let Event::Frames(b) = e { b.frames.len() } else { 0 }).sum();
+        assert!(frames < PACED_QUEUE, "{frames} frames queued");
+        assert!(events.iter().any(|e| matches!(e, Event::Lagging(_))));
+        let Some(Event::End(end)) = events.last() else { panic!("{events:?}") };
+        assert_eq!(end.reason, v1::end::Reason::Lagging as i32);
+        assert!(end.frames_skipped > 0);
+        assert_eq!(metrics.lag_events.load(Ordering::Relaxed), 1);
+    }
+
+    #[tokio::test]
+    async fn paced_skip_policy_goes_on_after_the_client_catches_up() {
+        let (spec, _phase, _) = spec(v1::Mode::Paced, v1::LagPolicy::Skip, vec![clip(1.6)]);
+        let mut rx = spawn(spec, None);
+        tokio::time::sleep(Duration::from_millis(1000)).await;
+        let events = {
+            let mut v = Vec::new();
+            while let Some(ev) = rx.recv().await {
+                v.push(ev.event.unwrap());
+            }
+            v
+        };
+        let indices: Vec<u32> =
+            events.iter().filter_map(|e| if let Event::Frames(b) = e { Some(b.frames[0].index) } else { None }).collect();
+        let lag = events.iter().position(|e| matches!(e, Event::Lagging(_))).unwrap();
+        // Frames resume after the lagging event, skipping the ones that were due meanwhile.
+        assert!(indices.windows(2).any(|w| w[1] > w[0] + 1), "{indices:?}");
+        assert_eq!(indices.last(), Some(&39));
+        assert!(events[lag + 1..].iter().any(|e| matches!(e, Event::Frames(_))));
+        let Some(Event::End(end)) = events.last() else { panic!() };
+        assert_eq!(end.reason, v1::end::Reason::Completed as i32);
+        assert_eq!(end.frames_sent + end.frames_skipped, 40);
+    }
+
+    #[tokio::test]
+    async fn stop_phase_ends_a_stream_at_once() {
+        let (spec, phase, _) = spec(v1::Mode::Paced, v1::LagPolicy::Skip, vec![clip(30.0)]);
+        let rx = spawn(spec, None);
+        tokio::time::sleep(Duration::from_millis(100)).await;
+        phase.send(Phase::Stop).unwrap();
+        let events = tokio::time::timeout(Duration::from_secs(2), all(rx)).await.unwrap();
+        let Some(Event::End(end)) = events.last() else { panic!() };
+        assert_eq!(end.reason, v1::end::Reason::Shutdown as i32);
+    }
+
+    #[test]
+    fn options_are_checked() {
+        assert!(Options::from_proto(Some(&v1::StreamOptions { fps: 0.0, ..Default::default() })).is_ok_and(|o| o.fps == 25.0));
+        assert!(Options::from_proto(Some(&v1::StreamOptions { fps: 1000.0, ..Default::default() })).is_err());
+        assert!(Options::from_proto(Some(&v1::StreamOptions { speed: -1.0, ..Default::default() })).is_err());
+        assert!(Options::from_proto(Some(&v1::StreamOptions { mode: 7, ..Default::default() })).is_err());
+    }
 }

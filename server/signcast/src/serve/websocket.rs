@@ -4,8 +4,8 @@
 //! (`SessionCommand` / `StreamEvent`) when the client asks for subprotocol `signcast.v1.proto`.
 //! The first command must be `start`.
 
-use axum::extract::ws::{CloseFrame, Message, Utf8Bytes, WebSocket, WebSocketUpgrade};
 use axum::extract::State;
+use axum::extract::ws::{CloseFrame, Message, Utf8Bytes, WebSocket, WebSocketUpgrade};
 use axum::http::HeaderMap;
 use axum::response::{IntoResponse, Response};
 use futures_util::{SinkExt, StreamExt};
@@ -25,7 +25,10 @@ pub async fn upgrade(State(app): State<App>, headers: HeaderMap, ws: WebSocketUp
         return ApiError::new(
             Kind::Exhausted,
             "too_many_streams",
-            format!("all {} stream slots are in use; try again later", app.limits.max_streams),
+            format!(
+                "all {} stream slots are in use; try again later",
+                app.limits.max_streams
+            ),
         )
         .into_response();
     }
@@ -35,8 +38,16 @@ pub async fn upgrade(State(app): State<App>, headers: HeaderMap, ws: WebSocketUp
         .filter_map(|v| v.to_str().ok())
         .flat_map(|v| v.split(','))
         .any(|p| p.trim() == PROTO_SUBPROTOCOL);
-    let ws = if binary { ws.protocols([PROTO_SUBPROTOCOL]) } else { ws };
-    let max = app.limits.max_sigml_bytes.saturating_mul(2).saturating_add(64 * 1024);
+    let ws = if binary {
+        ws.protocols([PROTO_SUBPROTOCOL])
+    } else {
+        ws
+    };
+    let max = app
+        .limits
+        .max_sigml_bytes
+        .saturating_mul(2)
+        .saturating_add(64 * 1024);
     ws.max_message_size(max)
         .max_frame_size(max)
         .on_upgrade(move |socket| handle(app, socket, binary))
@@ -48,12 +59,21 @@ fn decode(msg: Message, binary: bool) -> Option<Result<v1::SessionCommand, ApiEr
         Message::Text(t) => Some(
             serde_json::from_str::<Command>(t.as_str())
                 .map(|c| v1::SessionCommand { command: Some(c) })
-                .map_err(|e| ApiError::new(Kind::InvalidArgument, "invalid_command", format!("not a session command: {e}"))),
+                .map_err(|e| {
+                    ApiError::new(
+                        Kind::InvalidArgument,
+                        "invalid_command",
+                        format!("not a session command: {e}"),
+                    )
+                }),
         ),
-        Message::Binary(b) if binary => Some(
-            v1::SessionCommand::decode(b)
-                .map_err(|e| ApiError::new(Kind::InvalidArgument, "invalid_command", format!("not a SessionCommand: {e}"))),
-        ),
+        Message::Binary(b) if binary => Some(v1::SessionCommand::decode(b).map_err(|e| {
+            ApiError::new(
+                Kind::InvalidArgument,
+                "invalid_command",
+                format!("not a SessionCommand: {e}"),
+            )
+        })),
         Message::Binary(_) => Some(Err(ApiError::invalid(format!(
             "binary messages need subprotocol {PROTO_SUBPROTOCOL}"
         )))),
@@ -74,7 +94,9 @@ fn encode(ev: &v1::StreamEvent, binary: bool) -> Message {
 }
 
 fn error_event(e: &ApiError) -> v1::StreamEvent {
-    v1::StreamEvent { event: Some(Event::Error(e.to_proto())) }
+    v1::StreamEvent {
+        event: Some(Event::Error(e.to_proto())),
+    }
 }
 
 async fn handle(app: App, socket: WebSocket, binary: bool) {
@@ -97,7 +119,11 @@ async fn handle(app: App, socket: WebSocket, binary: bool) {
         Ok(Some(Err(e))) => return close_with(&mut sink, &e, binary).await,
         Ok(None) => return,
         Err(_) => {
-            let e = ApiError::new(Kind::Timeout, "timeout", "no start command within the request timeout");
+            let e = ApiError::new(
+                Kind::Timeout,
+                "timeout",
+                "no start command within the request timeout",
+            );
             return close_with(&mut sink, &e, binary).await;
         }
     };
@@ -112,7 +138,12 @@ async fn handle(app: App, socket: WebSocket, binary: bool) {
                 return;
             }
             if end {
-                let _ = sink.send(Message::Close(Some(CloseFrame { code: 1000, reason: Utf8Bytes::from_static("end") }))).await;
+                let _ = sink
+                    .send(Message::Close(Some(CloseFrame {
+                        code: 1000,
+                        reason: Utf8Bytes::from_static("end"),
+                    })))
+                    .await;
                 return;
             }
         }
@@ -145,5 +176,10 @@ where
 {
     let _ = sink.send(encode(&error_event(e), binary)).await;
     let reason: String = e.code.chars().take(100).collect();
-    let _ = sink.send(Message::Close(Some(CloseFrame { code: 1008, reason: reason.into() }))).await;
+    let _ = sink
+        .send(Message::Close(Some(CloseFrame {
+            code: 1008,
+            reason: reason.into(),
+        })))
+        .await;
 }

@@ -26,12 +26,19 @@ impl Plan {
             .enumerate()
             .filter(|(_, m)| {
                 let v = m.weight.values();
-                v.iter().any(|w| v.first().is_some_and(|f| (w - f).abs() > 1e-6))
+                v.iter()
+                    .any(|w| v.first().is_some_and(|f| (w - f).abs() > 1e-6))
             })
             .map(|(i, _)| i)
             .collect();
         let frame_count = clip.frame_count(fps);
-        Self { clip, fps, frame_count, moving_bones, moving_morphs }
+        Self {
+            clip,
+            fps,
+            frame_count,
+            moving_bones,
+            moving_morphs,
+        }
     }
 
     /// Clip time of frame `index`.
@@ -57,7 +64,10 @@ impl Plan {
         self.clip.sample_into(t, pose);
         let (rotations, morph_weights) = if key {
             (
-                pose.rotations.iter().map(|q| rotation::encode(q.to_array())).collect(),
+                pose.rotations
+                    .iter()
+                    .map(|q| rotation::encode(q.to_array()))
+                    .collect(),
                 pose.morph_weights.clone(),
             )
         } else {
@@ -67,7 +77,10 @@ impl Plan {
                     .filter_map(|&i| pose.rotations.get(i))
                     .map(|q| rotation::encode(q.to_array()))
                     .collect(),
-                self.moving_morphs.iter().filter_map(|&i| pose.morph_weights.get(i).copied()).collect(),
+                self.moving_morphs
+                    .iter()
+                    .filter_map(|&i| pose.morph_weights.get(i).copied())
+                    .collect(),
             )
         };
         v1::Frame {
@@ -92,7 +105,9 @@ impl Plan {
             moving_bones: indices(&self.moving_bones),
             moving_morphs: indices(&self.moving_morphs),
             signs: spans(&self.clip),
-            frames: (0..self.frame_count).map(|i| self.frame(0, i, i == 0, &mut pose)).collect(),
+            frames: (0..self.frame_count)
+                .map(|i| self.frame(0, i, i == 0, &mut pose))
+                .collect(),
         }
     }
 }
@@ -117,7 +132,11 @@ fn indices(v: &[usize]) -> Vec<u32> {
 fn spans(clip: &Clip) -> Vec<v1::SignSpan> {
     clip.signs
         .iter()
-        .map(|s| v1::SignSpan { gloss: s.gloss.clone(), start: s.start, end: s.end })
+        .map(|s| v1::SignSpan {
+            gloss: s.gloss.clone(),
+            start: s.start,
+            end: s.end,
+        })
         .collect()
 }
 
@@ -153,19 +172,45 @@ mod tests {
     fn clip() -> Clip {
         Clip {
             bones: vec![
-                BoneTrack { bone: "ROOT".into(), rest_translation: Vec3::ZERO, rotation: Curve::constant(Quat::from_rotation_y(0.3)) },
+                BoneTrack {
+                    bone: "ROOT".into(),
+                    rest_translation: Vec3::ZERO,
+                    rotation: Curve::constant(Quat::from_rotation_y(0.3)),
+                },
                 BoneTrack {
                     bone: "RWRI".into(),
                     rest_translation: Vec3::Y,
-                    rotation: Curve::new(vec![0.0, 1.0, 2.0], vec![Quat::IDENTITY, Quat::from_rotation_x(1.2), Quat::from_rotation_z(-0.7)]).unwrap(),
+                    rotation: Curve::new(
+                        vec![0.0, 1.0, 2.0],
+                        vec![
+                            Quat::IDENTITY,
+                            Quat::from_rotation_x(1.2),
+                            Quat::from_rotation_z(-0.7),
+                        ],
+                    )
+                    .unwrap(),
                 },
-                BoneTrack { bone: "HEAD".into(), rest_translation: Vec3::Y, rotation: Curve::constant(Quat::from_rotation_z(0.1)) },
+                BoneTrack {
+                    bone: "HEAD".into(),
+                    rest_translation: Vec3::Y,
+                    rotation: Curve::constant(Quat::from_rotation_z(0.1)),
+                },
             ],
             morphs: vec![
-                MorphTrack { morph: "jaw".into(), weight: Curve::new(vec![0.0, 2.0], vec![0.0, 1.0]).unwrap() },
-                MorphTrack { morph: "blnk".into(), weight: Curve::constant(0.25) },
+                MorphTrack {
+                    morph: "jaw".into(),
+                    weight: Curve::new(vec![0.0, 2.0], vec![0.0, 1.0]).unwrap(),
+                },
+                MorphTrack {
+                    morph: "blnk".into(),
+                    weight: Curve::constant(0.25),
+                },
             ],
-            signs: vec![SignSpan { gloss: "a".into(), start: 0.0, end: 2.0 }],
+            signs: vec![SignSpan {
+                gloss: "a".into(),
+                start: 0.0,
+                end: 2.0,
+            }],
             duration: 2.0,
         }
     }
@@ -181,7 +226,11 @@ mod tests {
         assert!(wire.frames[0].key);
         assert_eq!(wire.frames[0].rotations.len(), 3);
         assert_eq!(wire.frames[0].morph_weights, vec![0.0, 0.25]);
-        assert!(wire.frames[1..].iter().all(|f| !f.key && f.rotations.len() == 1 && f.morph_weights.len() == 1));
+        assert!(
+            wire.frames[1..]
+                .iter()
+                .all(|f| !f.key && f.rotations.len() == 1 && f.morph_weights.len() == 1)
+        );
         for (i, pose) in replay(&wire).iter().enumerate() {
             let truth = c.sample(i as f32 / 25.0);
             for (b, q) in pose.iter().enumerate() {

@@ -224,6 +224,30 @@ impl Hands {
             rig::Rig::new(asd, Side::Right)?,
             rig::Rig::new(asd, Side::Left)?,
         ];
+        for l in &tables.finger_limits {
+            let values = [
+                l.base,
+                l.midjoint,
+                l.endjoint,
+                l.basezero,
+                l.midjointzero,
+                l.endjointzero,
+                l.minsplay,
+                l.maxsplay,
+            ];
+            let optional = [l.flatsplay, l.fistsplay, l.fisttwist];
+            if !values
+                .iter()
+                .chain(optional.iter().flatten())
+                .all(|v| v.is_finite())
+            {
+                return Err(HandshapeError::BadValue {
+                    attribute: format!("avatargeometry/fingerlimits digit {}", l.digit),
+                    value: format!("{l:?}"),
+                    problem: "a limit is not a finite number".into(),
+                });
+            }
+        }
         let spec = match wait {
             Some(w) => params::Spec::from_wait_gesture(w)?,
             None => params::Spec::relaxed(),

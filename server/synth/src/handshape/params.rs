@@ -358,7 +358,8 @@ pub(crate) fn compute(
     spec: &Spec,
     rest: Option<&ShapeParams>,
 ) -> Result<ShapeParams, HandshapeError> {
-    let first = single(tables, spec, rest)?;
+    let name = spec.handshape.as_deref().unwrap_or_default();
+    let first = finite(single(tables, spec, rest)?, name)?;
     let between = spec.second_handshape.is_some()
         || spec.second_mainbend.is_some()
         || spec.second_thumbpos.is_some()
@@ -394,7 +395,26 @@ pub(crate) fn compute(
         second_ceeopening: None,
         ..spec.clone()
     };
-    Ok(first.blend(&single(tables, &second, rest)?, 0.5))
+    Ok(first.blend(&finite(single(tables, &second, rest)?, name)?, 0.5))
+}
+
+/// Config numbers are user data: a `NaN` or `inf` in a table must not reach the rotations.
+fn finite(p: ShapeParams, name: &str) -> Result<ShapeParams, HandshapeError> {
+    let ok = p
+        .fingers
+        .iter()
+        .flatten()
+        .chain(&p.thumb)
+        .all(|v| v.is_finite());
+    if ok {
+        Ok(p)
+    } else {
+        Err(HandshapeError::BadValue {
+            attribute: "handshape".into(),
+            value: name.to_string(),
+            problem: "the hand tables give a number that is not finite".into(),
+        })
+    }
 }
 
 fn single(

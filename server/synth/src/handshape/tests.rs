@@ -422,3 +422,22 @@ fn changing_pose_blends_parameters_from_start_to_target() {
     ));
     assert_eq!(h.shape_rate(), DEFAULT_SHAPE_RATE);
 }
+
+#[test]
+fn non_finite_table_numbers_are_errors() {
+    let mut t = tables();
+    t.finger_limits[2].midjoint = f32::NAN;
+    assert!(matches!(
+        Hands::new(&t, &skeleton(), None),
+        Err(HandshapeError::BadValue { .. })
+    ));
+    let mut t = tables();
+    if let Some(h) = t.handshapes.iter_mut().find(|h| h.name == "fist") {
+        h.ordinary_bends.0[1] = f32::INFINITY;
+    }
+    let h = Hands::new(&t, &skeleton(), None).unwrap();
+    assert!(matches!(
+        h.params(&shape(Handshape::Fist)),
+        Err(HandshapeError::BadValue { .. })
+    ));
+}

@@ -13,7 +13,11 @@ const RAMP: [f32; 11] = [
 
 /// Fraction of the way through an attack at normalised time `u` (0..=1).
 pub fn ramp(u: f32) -> f32 {
-    let u = if u.is_finite() { u.clamp(0.0, 1.0) } else { 0.0 };
+    let u = if u.is_finite() {
+        u.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let x = u * 10.0;
     let i = (x.floor() as usize).min(9);
     let f = x - i as f32;
@@ -191,6 +195,37 @@ pub fn anchor_tails(envs: &mut [Envelope], sign_start: f32, sign_end: f32) {
     }
 }
 
+/// A state held into the next sign (`x … x`) that the next sign asks for again is not
+/// released and attacked anew: Animgen keeps it (corpus-nm `nm_welkom_02`: FU in consecutive
+/// signs stays at 0.8, NB keeps the head down). Only for the same morph at the same amount.
+/// The held envelope lasts until the next one
+/// starts, and that one starts from the held amount.
+pub fn continue_held(prev: &mut [Envelope], next: &mut [Envelope]) {
+    for h in prev
+        .iter_mut()
+        .filter(|e| e.tail && e.anchors == (Anchor::Anchored, Anchor::Anchored))
+    {
+        let release_end = h.end();
+        let follower = next
+            .iter_mut()
+            .filter(|n| {
+                // Only the same state: an opposite amount (body RR then RL) releases and
+                // attacks additively in Animgen's frames (`nm_multi_5`).
+                n.name == h.name
+                    && (n.amount - h.amount).abs() < 1e-4
+                    && n.start >= h.release_start() - 1e-4
+                    && n.start <= release_end
+            })
+            .min_by(|a, b| a.start.total_cmp(&b.start));
+        if let Some(n) = follower {
+            // The release is cancelled: the held amount stays until the next one takes over.
+            n.start_amount = h.amount;
+            h.sustain = (n.start - 1e-4 - h.start - h.attack).max(0.0);
+            h.release = 0.0;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -229,20 +264,38 @@ mod tests {
     #[test]
     fn phases_follow_the_tokens() {
         let mut out = Vec::new();
-        let ext = layout_item(&morph("aaa", 0.5, "m t s f l"), 1.0, &TOKENS, false, &mut out);
+        let ext = layout_item(
+            &morph("aaa", 0.5, "m t s f l"),
+            1.0,
+            &TOKENS,
+            false,
+            &mut out,
+        );
         assert_eq!(ext.attack, 0.2);
         assert!((ext.next - 0.6).abs() < 1e-6);
         assert!((ext.end - 0.7).abs() < 1e-6);
         let e = &out[0];
         assert_eq!(e.at(0.99), 0.0);
-        assert!((e.at(1.1) - 0.5 * 0.32).abs() < 1e-6, "half-way up the attack");
+        assert!(
+            (e.at(1.1) - 0.5 * 0.32).abs() < 1e-6,
+            "half-way up the attack"
+        );
         assert_eq!(e.at(1.2), 0.5);
         assert_eq!(e.at(1.5), 0.5, "sustained");
-        assert!((e.at(1.65) - 0.5 * (1.0 - 0.32)).abs() < 1e-5, "release mirrors");
+        assert!(
+            (e.at(1.65) - 0.5 * (1.0 - 0.32)).abs() < 1e-5,
+            "release mirrors"
+        );
         assert_eq!(e.at(1.71), 0.0);
         // Literal seconds are not scaled by the tokens.
         let mut out = Vec::new();
-        let ext = layout_item(&morph("x", 1.0, "0.3 t 0.1 0.2 t"), 0.0, &TOKENS, false, &mut out);
+        let ext = layout_item(
+            &morph("x", 1.0, "0.3 t 0.1 0.2 t"),
+            0.0,
+            &TOKENS,
+            false,
+            &mut out,
+        );
         assert!((ext.end - 0.6).abs() < 1e-6);
     }
 
@@ -255,7 +308,10 @@ mod tests {
         assert!((out[1].start - 0.4).abs() < 1e-6);
         assert_eq!(ext.attack, 0.2);
         assert!((ext.end - 0.6).abs() < 1e-6, "{ext:?}");
-        assert!(!out[0].tail && out[1].tail, "only the last item is the tail");
+        assert!(
+            !out[0].tail && out[1].tail,
+            "only the last item is the tail"
+        );
     }
 
     #[test]
@@ -283,7 +339,11 @@ mod tests {
         assert!((sum(0.3) - 1.0).abs() < 1e-6);
         for i in 0..=20 {
             let t = 0.4 + 0.01 * i as f32;
-            assert!(sum(t) <= 1.0 + 1e-5 && sum(t) >= 0.5 - 1e-5, "t={t}: {}", sum(t));
+            assert!(
+                sum(t) <= 1.0 + 1e-5 && sum(t) >= 0.5 - 1e-5,
+                "t={t}: {}",
+                sum(t)
+            );
         }
         assert!((sum(0.7) - 0.5).abs() < 1e-6);
     }
@@ -291,18 +351,81 @@ mod tests {
     #[test]
     fn anchors_hold_delay_or_play() {
         let mut out = Vec::new();
-        layout_item(&morph("held", 1.0, "x m t m s l x"), 0.1, &TOKENS, true, &mut out);
-        layout_item(&morph("late", 1.0, "e m t - m l x"), 0.1, &TOKENS, true, &mut out);
-        layout_item(&morph("free", 1.0, "x m t - m t e"), 0.1, &TOKENS, true, &mut out);
-        layout_item(&morph("inner", 1.0, "x m t m s l x"), 0.1, &TOKENS, false, &mut out);
+        layout_item(
+            &morph("held", 1.0, "x m t m s l x"),
+            0.1,
+            &TOKENS,
+            true,
+            &mut out,
+        );
+        layout_item(
+            &morph("late", 1.0, "e m t - m l x"),
+            0.1,
+            &TOKENS,
+            true,
+            &mut out,
+        );
+        layout_item(
+            &morph("free", 1.0, "x m t - m t e"),
+            0.1,
+            &TOKENS,
+            true,
+            &mut out,
+        );
+        layout_item(
+            &morph("inner", 1.0, "x m t m s l x"),
+            0.1,
+            &TOKENS,
+            false,
+            &mut out,
+        );
         anchor_tails(&mut out, 0.0, 2.0);
         let [held, late, free, inner] = [&out[0], &out[1], &out[2], &out[3]];
         assert_eq!(held.at(1.99), 1.0, "x…x sustains to the sign's end");
-        assert!((held.release_start() - 2.0).abs() < 1e-6, "and releases in the next sign");
+        assert!(
+            (held.release_start() - 2.0).abs() < 1e-6,
+            "and releases in the next sign"
+        );
         assert!((late.end() - 2.0).abs() < 1e-6, "e…x ends with the sign");
         assert_eq!(late.at(1.0), 0.0);
         assert_eq!(free.start, 0.1, "x…e plays at once");
         assert_eq!(inner.at(1.99), 0.0, "anchors act only on the tail");
+    }
+
+    #[test]
+    fn a_held_state_asked_for_again_is_kept() {
+        let mut a = Vec::new();
+        layout_item(
+            &morph("lbrd", 0.8, "x m t m s l x"),
+            0.1,
+            &TOKENS,
+            true,
+            &mut a,
+        );
+        anchor_tails(&mut a, 0.0, 1.0);
+        let mut b = Vec::new();
+        layout_item(
+            &morph("lbrd", 0.8, "x m t m s l x"),
+            1.2,
+            &TOKENS,
+            true,
+            &mut b,
+        );
+        layout_item(
+            &morph("other", 1.0, "x m t m s l x"),
+            1.2,
+            &TOKENS,
+            true,
+            &mut b,
+        );
+        anchor_tails(&mut b, 1.0, 3.0);
+        continue_held(&mut a, &mut b);
+        let sum = |t: f32| a.iter().chain(&b[..1]).map(|e| e.at(t)).sum::<f32>();
+        for i in 0..=40 {
+            let t = 0.4 + 0.05 * i as f32;
+            assert!((sum(t) - 0.8).abs() < 1e-5, "t={t}: {}", sum(t));
+        }
+        assert_eq!(b[1].start_amount, 0.0, "other morphs are untouched");
     }
 
     #[test]

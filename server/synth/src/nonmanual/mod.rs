@@ -108,7 +108,14 @@ pub fn apply(
 ) -> NonmanualReport {
     let mesh = avatar.mesh_morph_names();
     let settings = NmSettings::from_config(&avatar.config);
-    let report = apply_with(clip, doc, &avatar.nonmanuals, Some(&mesh), &settings, failures);
+    let report = apply_with(
+        clip,
+        doc,
+        &avatar.nonmanuals,
+        Some(&mesh),
+        &settings,
+        failures,
+    );
     for w in &report.warnings {
         tracing::warn!("{}: {w}", avatar.name);
     }
@@ -152,7 +159,13 @@ pub fn apply_with(
             .as_ref()
             .and_then(|t| t.steps.first())
             .and_then(|s| s.items.first())
-            .map(|g| tier::Code::Named(signcast_avatar::nonmanuals::NonmanualKind::EyeGaze, g.code().to_string()));
+            .map(|g| {
+                tier::Code::Named(
+                    signcast_avatar::nonmanuals::NonmanualKind::EyeGaze,
+                    g.code().to_string(),
+                )
+            });
+        let mut seqs: Vec<(Vec<MorphItem>, f32)> = Vec::new();
         for steps in tiers {
             let mut seq: Vec<MorphItem> = Vec::new();
             for step in steps {
@@ -169,14 +182,15 @@ pub fn apply_with(
                     seq.push(MorphItem::Parallel(par));
                 }
             }
-            if seq.is_empty() {
-                continue;
+            if !seq.is_empty() {
+                let mut probe = Vec::new();
+                let ext = envelope::layout_sequence(&seq, 0.0, &settings.tokens, true, &mut probe);
+                seqs.push((seq, ext.attack));
             }
-            let mut probe = Vec::new();
-            let ext = envelope::layout_sequence(&seq, 0.0, &settings.tokens, true, &mut probe);
-            // The first attack ends at the posture; a longer one starts with the sign.
-            let start = (settings.posture_time - ext.attack).max(0.0);
-            envelope::layout_sequence(&seq, start, &settings.tokens, true, &mut envs);
+        }
+        let start = tiers_start(settings.posture_time, seqs.iter().map(|s| s.1));
+        for (seq, _) in &seqs {
+            envelope::layout_sequence(seq, start, &settings.tokens, true, &mut envs);
         }
         let natural = envs.iter().map(Envelope::end).fold(0.0_f32, f32::max);
         let manual = (span.end - span.start).max(0.0);
@@ -203,14 +217,21 @@ pub fn apply_with(
         clip.duration += shift;
     }
 
-    let mut all = Vec::new();
+    let mut placed: Vec<Vec<Envelope>> = Vec::new();
     for ((mut envs, len), span) in signs.into_iter().zip(&clip.signs) {
         for e in &mut envs {
             e.start += span.start;
         }
         envelope::anchor_tails(&mut envs, span.start, span.start + len);
-        all.extend(envs);
+        placed.push(envs);
     }
+    for k in 1..placed.len() {
+        let (before, after) = placed.split_at_mut(k);
+        if let (Some(prev), Some(next)) = (before.last_mut(), after.first_mut()) {
+            envelope::continue_held(prev, next);
+        }
+    }
+    let all: Vec<Envelope> = placed.into_iter().flatten().collect();
 
     let times = key_times(clip.duration, settings.key_rate);
     clip.morphs = morph_tracks(defs, &all, &times);
@@ -233,10 +254,31 @@ pub fn apply_with(
     report
 }
 
+/// When a sign's tiers start, relative to the sign: all together, so that the shortest first
+/// attack ends when the hands reach the posture, and not before the sign. Measured on Animgen:
+/// an `s` attack alone starts with the sign (`nm_mg_L31_L35`), but with an `m` attack in
+/// another tier both start at `s − m` (`nm_body_SI`, `nm_combo_negation`).
+pub fn tiers_start(posture_time: f32, first_attacks: impl Iterator<Item = f32>) -> f32 {
+    let shortest = first_attacks.fold(f32::INFINITY, f32::min);
+    if shortest.is_finite() {
+        (posture_time - shortest).max(0.0)
+    } else {
+        0.0
+    }
+}
+
 /// Key times from 0 to `duration` at `rate` per second (the last one at `duration`).
 fn key_times(duration: f32, rate: f32) -> Vec<f32> {
-    let d = if duration.is_finite() { duration.max(0.0) } else { 0.0 };
-    let rate = if rate.is_finite() && rate > 1.0 { rate } else { 100.0 };
+    let d = if duration.is_finite() {
+        duration.max(0.0)
+    } else {
+        0.0
+    };
+    let rate = if rate.is_finite() && rate > 1.0 {
+        rate
+    } else {
+        100.0
+    };
     // Bounded: a clip is minutes long at most, and the count grows with it only linearly.
     let n = (d * rate).ceil() as usize;
     let mut t: Vec<f32> = (0..=n).map(|i| (i as f32 / rate).min(d)).collect();

@@ -64,6 +64,18 @@ fn compensating_child(joint: &str) -> Option<&'static str> {
     }
 }
 
+/// Axes that the avatar crate gives only as "≈": the shoulder-forward code, measured on
+/// Animgen's `HL` frames (corpus-nm `nm_sh_HL`: LCLR turns 17.19° about (0.174, 0, 0.985) for
+/// 0.3). The right clavicle's local frame mirrors the left one (X and Z flip, as the other
+/// clavicle codes show), hence RSF.
+fn measured_axis(code: &str) -> Option<Vec3> {
+    match code {
+        "LSF" => Some(Vec3::new(0.174, 0.0, 0.985).normalize()),
+        "RSF" => Some(Vec3::new(-0.174, 0.0, -0.985).normalize()),
+        _ => None,
+    }
+}
+
 /// Turns the pseudomorph envelopes into rotations of their joints (amount = radians, shared
 /// among the joints as measured, §3.7), composed after each joint's own rotation.
 pub fn apply_pseudomorphs(clip: &mut Clip, envs: &[&Envelope], times: &[f32]) {
@@ -71,11 +83,16 @@ pub fn apply_pseudomorphs(clip: &mut Clip, envs: &[&Envelope], times: &[f32]) {
     type Parts<'a> = Vec<(Vec3, f32, Vec<&'a Envelope>)>;
     let mut joints: Vec<(&'static str, Parts<'_>)> = Vec::new();
     for rig in &PSEUDOMORPH_RIGS {
-        let mine: Vec<&Envelope> = envs.iter().copied().filter(|e| e.name == rig.code).collect();
+        let mine: Vec<&Envelope> = envs
+            .iter()
+            .copied()
+            .filter(|e| e.name == rig.code)
+            .collect();
         if mine.is_empty() {
             continue;
         }
-        let axis = Vec3::from_array(rig.axis).normalize_or_zero();
+        let axis = measured_axis(rig.code)
+            .unwrap_or_else(|| Vec3::from_array(rig.axis).normalize_or_zero());
         for &(joint, share) in rig.joints {
             let part = (axis, share, mine.clone());
             match joints.iter_mut().find(|(j, _)| *j == joint) {
@@ -166,18 +183,25 @@ mod tests {
                 track("NEC1", Curve::constant(Quat::IDENTITY)),
                 track(
                     "RWRI",
-                    Curve::new(vec![0.0, 1.0, 2.0], vec![
-                        Quat::IDENTITY,
-                        Quat::from_rotation_x(1.0),
-                        Quat::IDENTITY,
-                    ])
+                    Curve::new(
+                        vec![0.0, 1.0, 2.0],
+                        vec![Quat::IDENTITY, Quat::from_rotation_x(1.0), Quat::IDENTITY],
+                    )
                     .unwrap(),
                 ),
             ],
             morphs: Vec::new(),
             signs: vec![
-                SignSpan { gloss: "a".into(), start: 0.0, end: 1.0 },
-                SignSpan { gloss: "b".into(), start: 1.0, end: 2.0 },
+                SignSpan {
+                    gloss: "a".into(),
+                    start: 0.0,
+                    end: 1.0,
+                },
+                SignSpan {
+                    gloss: "b".into(),
+                    start: 1.0,
+                    end: 2.0,
+                },
             ],
             duration: 2.0,
         }
@@ -186,16 +210,30 @@ mod tests {
     #[test]
     fn a_hold_keeps_the_end_pose_and_delays_the_rest() {
         let mut c = clip();
-        retime(&mut c, &[
-            Hold { old_end: 1.0, shift: 0.0, extra: 0.5 },
-            Hold { old_end: 2.0, shift: 0.5, extra: 0.0 },
-        ]);
+        retime(
+            &mut c,
+            &[
+                Hold {
+                    old_end: 1.0,
+                    shift: 0.0,
+                    extra: 0.5,
+                },
+                Hold {
+                    old_end: 2.0,
+                    shift: 0.5,
+                    extra: 0.0,
+                },
+            ],
+        );
         let w = &c.bones[2].rotation;
         let peak = Quat::from_rotation_x(1.0);
         assert!(w.sample(1.0).angle_between(peak) < 1e-5);
         assert!(w.sample(1.25).angle_between(peak) < 1e-5, "held");
         assert!(w.sample(1.5).angle_between(peak) < 1e-5);
-        assert!(w.sample(2.0).angle_between(Quat::from_rotation_x(0.5)) < 1e-3, "then on, later");
+        assert!(
+            w.sample(2.0).angle_between(Quat::from_rotation_x(0.5)) < 1e-3,
+            "then on, later"
+        );
         assert!(w.sample(2.5).angle_between(Quat::IDENTITY) < 1e-5);
     }
 
@@ -224,7 +262,13 @@ mod tests {
         assert!(((neck * head).angle_between(Quat::IDENTITY) - 0.2).abs() < 1e-4);
         let (axis, _) = head.to_axis_angle();
         assert!(axis.dot(Vec3::NEG_Y) > 0.999);
-        assert!(c.bones[0].rotation.sample(1.95).angle_between(Quat::IDENTITY) < 1e-6);
+        assert!(
+            c.bones[0]
+                .rotation
+                .sample(1.95)
+                .angle_between(Quat::IDENTITY)
+                < 1e-6
+        );
         // Other bones are untouched.
         assert_eq!(c.bones[2], clip().bones[2]);
     }

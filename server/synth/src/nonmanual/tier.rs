@@ -24,8 +24,12 @@ pub enum Code {
 /// The tiers of a sign as steps of codes, in tier order.
 pub fn tiers(nm: &Nonmanual) -> Vec<Vec<Vec<Code>>> {
     fn steps<T>(tier: &Option<Tier<T>>, f: impl Fn(&T) -> Code) -> Option<Vec<Vec<Code>>> {
-        tier.as_ref()
-            .map(|t| t.steps.iter().map(|s| s.items.iter().map(&f).collect()).collect())
+        tier.as_ref().map(|t| {
+            t.steps
+                .iter()
+                .map(|s| s.items.iter().map(&f).collect())
+                .collect()
+        })
     }
     use NonmanualKind as K;
     let named = |k: K, c: &str| Code::Named(k, c.to_string());
@@ -250,8 +254,17 @@ mod tests {
         let defs = Nonmanuals::parse(DEFS).unwrap();
         let err = resolve(&Code::Named(NonmanualKind::Nose, "WR".into()), &defs, None).unwrap_err();
         assert!(err.unwrap().contains("nose WR not defined"));
-        let hd = resolve(&Code::Named(NonmanualKind::EyeGaze, "HD".into()), &defs, None).unwrap();
-        assert!(hd.iter().flat_map(MorphItem::morphs).any(|m| m.name == "LEU" && m.amount < 0.0));
+        let hd = resolve(
+            &Code::Named(NonmanualKind::EyeGaze, "HD".into()),
+            &defs,
+            None,
+        )
+        .unwrap();
+        assert!(
+            hd.iter()
+                .flat_map(MorphItem::morphs)
+                .any(|m| m.name == "LEU" && m.amount < 0.0)
+        );
         // LI follows the gaze: RI turns the head to the right at half the eyes' angle.
         let gaze = Code::Named(NonmanualKind::EyeGaze, "RI".into());
         let li = resolve(
@@ -265,7 +278,11 @@ mod tests {
         assert_eq!((m[0].name.as_str(), m[0].amount), ("HTRR", 0.17));
         // Without gaze, LI stays the avatar's empty definition: silent.
         assert_eq!(
-            resolve(&Code::Named(NonmanualKind::HeadMovement, "LI".into()), &defs, None),
+            resolve(
+                &Code::Named(NonmanualKind::HeadMovement, "LI".into()),
+                &defs,
+                None
+            ),
             Ok(Vec::new())
         );
     }

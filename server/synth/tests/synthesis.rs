@@ -1,0 +1,181 @@
+//! Behaviour of synthesis on a small avatar built in code (no JASigning files): arm IK reach,
+//! timing arithmetic, the shapes of motions.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use glam::{Quat, Vec3};
+use signcast_sigml::document::{
+    CircularMotion, DirectedMotion, Direction, Document, HandConfig, HandConfigItem, Handshape, Manual,
+    Motion, MotionKind, Repetition, RepetitionAttrs, Sign, Size,
+};
+use signcast_synth::skeleton::Hand;
+use signcast_synth::testing::tiny_skeleton;
+use signcast_synth::{Options, Rig, Settings, ik, synthesize_with};
+
+fn rig() -> Rig {
+    Rig::from_parts(tiny_skeleton(), &Settings::default()).unwrap()
+}
+
+fn sign(motions: Vec<Motion>) -> Document {
+    let cfg = HandConfig {
+        handshape: Some(Handshape::Flat),
+        extfidir: Some(Direction::Out),
+        palmor: Some(signcast_sigml::document::Direction8::Down),
+        ..HandConfig::default()
+    };
+    Document {
+        signs: vec![Sign {
+            gloss: "TEST".into(),
+            manual: Some(Manual {
+                hand_configs: vec![HandConfigItem::Both(cfg)],
+                motions,
+                ..Manual::default()
+            }),
+            ..Sign::default()
+        }],
+    }
+}
+
+fn directed(d: Direction) -> Motion {
+    Motion::new(MotionKind::Directed(DirectedMotion::new(d)))
+}
+
+/// World position of the dominant wrist at time t.
+fn wrist_at(rig: &Rig, clip: &signcast_clip::Clip, t: f32) -> Vec3 {
+    let pose = clip.sample(t);
+    let w = rig.sk.world(&pose.rotations);
+    w.pos[rig.sk.arms[0].wrist]
+}
+
+#[test]
+fn ik_reaches_targets_inside_the_arm_and_sets_the_hand_rotation() {
+    let rig = rig();
+    let sk = &rig.sk;
+    let shoulder = rig.rest.pos[sk.arms[0].upper];
+    let hand_rot = Quat::from_rotation_y(0.7) * Quat::from_rotation_x(-0.4);
+    for target in [
+        shoulder + Vec3::new(0.1, -0.3, 0.3),
+        shoulder + Vec3::new(-0.1, 0.1, 0.35),
+        shoulder + Vec3::new(0.2, -0.1, 0.2),
+    ] {
+        let pose = ik::solve(sk, &rig.rest, Hand::Dominant, target, hand_rot);
+        let mut local = sk.bind.clone();
+        let arm = &sk.arms[0];
+        local[arm.upper] = pose.upper;
+        local[arm.lower] = pose.lower;
+        local[arm.wrist] = pose.wrist;
+        let w = sk.world(&local);
+        assert!((w.pos[arm.wrist] - target).length() < 1e-3, "missed {target}: {}", w.pos[arm.wrist]);
+        assert!(w.rot[arm.wrist].angle_between(hand_rot) < 1e-3);
+        // A natural elbow hangs below the shoulder-wrist line.
+        let mid = (shoulder + target) * 0.5;
+        assert!(w.pos[arm.lower].y < mid.y + 1e-3, "elbow raised for {target}");
+    }
+}
+
+#[test]
+fn ik_clamps_unreachable_targets_along_their_direction() {
+    let rig = rig();
+    let sk = &rig.sk;
+    let arm = &sk.arms[0];
+    let shoulder = rig.rest.pos[arm.upper];
+    let dir = Vec3::new(-0.3, -0.2, 0.9).normalize();
+    let pose = ik::solve(sk, &rig.rest, Hand::Dominant, shoulder + dir * 5.0, Quat::IDENTITY);
+    let wrist = ik::wrist_position(sk, &rig.rest, arm, &pose);
+    let reach = arm.upper_len + arm.fore_len;
+    let d = wrist - shoulder;
+    assert!(d.length() < reach && d.length() > 0.95 * reach, "{}", d.length());
+    assert!(d.normalize().dot(dir) > 0.999);
+}
+
+#[test]
+fn timing_follows_std_move_and_manner() {
+    let rig = rig();
+    let t = rig.timing;
+    let opts = Options::default();
+    let one = synthesize_with(&sign(vec![directed(Direction::Up)]), &rig, &opts);
+    let expect = t.transition() + t.move_time();
+    assert!((one.clip.duration - expect).abs() < 1e-4, "{} vs {expect}", one.clip.duration);
+
+    let mut fast = directed(Direction::Up);
+    fast.attrs.fast = true;
+    let f = synthesize_with(&sign(vec![fast]), &rig, &opts);
+    assert!((f.clip.duration - (t.transition() + t.fast * t.move_time())).abs() < 1e-4);
+
+    let rep = Motion::new(MotionKind::Repeat {
+        motion: Box::new(directed(Direction::Up)),
+        repetition: RepetitionAttrs {
+            repetition: Some(Repetition::Fromstart),
+            ..RepetitionAttrs::default()
+        },
+    });
+    let r = synthesize_with(&sign(vec![rep]), &rig, &opts);
+    let d = t.move_time();
+    assert!((r.clip.duration - (t.transition() + 2.0 * d + t.lax_return * d)).abs() < 1e-4);
+
+    // Two signs run back to back; the second starts where the first ended.
+    let mut two = sign(vec![directed(Direction::Up)]);
+    two.signs.push(two.signs[0].clone());
+    let s = synthesize_with(&two, &rig, &opts);
+    assert_eq!(s.clip.signs.len(), 2);
+    assert!((s.clip.signs[1].start - s.clip.signs[0].end).abs() < 1e-6);
+    assert!((s.clip.duration - 2.0 * expect).abs() < 1e-4);
+    assert_eq!(s.clip.signs[0].gloss, "test");
+}
+
+#[test]
+fn a_straight_move_goes_its_size_in_its_direction() {
+    let rig = rig();
+    let opts = Options::default();
+    let mut small = DirectedMotion::new(Direction::Left);
+    small.size = Some(Size::Small);
+    for (m, len) in [
+        (directed(Direction::Left), rig.space.move_size),
+        (Motion::new(MotionKind::Directed(small)), rig.space.move_size * 0.4),
+    ] {
+        let s = synthesize_with(&sign(vec![m]), &rig, &opts);
+        let start = wrist_at(&rig, &s.clip, rig.timing.transition());
+        let end = wrist_at(&rig, &s.clip, s.clip.duration);
+        let d = end - start;
+        assert!((d.length() - len).abs() < 0.01, "moved {} not {len}", d.length());
+        assert!(d.normalize().dot(Vec3::X) > 0.99, "direction {d}");
+    }
+}
+
+#[test]
+fn a_circle_comes_back_to_its_start_and_keeps_its_radius() {
+    let rig = rig();
+    let s = synthesize_with(&sign(vec![Motion::new(MotionKind::Circular(CircularMotion::new(Direction::Out)))]), &rig, &Options::default());
+    let t0 = rig.timing.transition();
+    let start = wrist_at(&rig, &s.clip, t0);
+    let end = wrist_at(&rig, &s.clip, s.clip.duration);
+    assert!((end - start).length() < 0.005);
+    let samples: Vec<Vec3> = (0..=40)
+        .map(|i| wrist_at(&rig, &s.clip, t0 + (s.clip.duration - t0) * i as f32 / 40.0))
+        .collect();
+    let centre = samples.iter().copied().sum::<Vec3>() / samples.len() as f32;
+    let radius = 1.05 * rig.space.move_size * 0.5;
+    for p in &samples {
+        assert!(((*p - centre).length() - radius).abs() < 0.02, "off the circle: {p}");
+        // In the plane facing the signer (axis out = Z).
+        assert!((p.z - centre.z).abs() < 0.01);
+    }
+}
+
+#[test]
+fn no_wrist_jumps_between_frames() {
+    let rig = rig();
+    let ms = vec![
+        directed(Direction::Up),
+        Motion::new(MotionKind::Circular(CircularMotion::new(Direction::Left))),
+        directed(Direction::DownRight),
+    ];
+    let s = synthesize_with(&sign(ms), &rig, &Options::default());
+    let mut last: Option<Vec3> = None;
+    for f in s.clip.frames(25.0) {
+        let w = rig.sk.world(&f.pose.rotations).pos[rig.sk.arms[0].wrist];
+        if let Some(l) = last {
+            assert!((w - l).length() < 0.15, "step {} at frame {}", (w - l).length(), f.index);
+        }
+        last = Some(w);
+    }
+}
