@@ -28,15 +28,15 @@
             <joint name="SPI3" position="22.604544 0.000002 0.000000" rotation="0.000000 -0.042186 0.000000 0.999110">
               <joint name="NEC1" position="16.573399 0.000000 0.000000" rotation="0.000000 -0.148931 0.000000 0.988848">
                 <joint name="HEAD" position="10.973156 0.000000 -0.000001" rotation="0.000000 0.185989 0.000000 0.982552">
-                  <feature name="S-headtop-C" position="14.269 0.000 -0.246"/>
-                  <feature name="S-headtop-F" position="12.139 0.000 6.748"/>
-                  <feature name="S-headtop-FL" position="11.743 -4.546 4.300"/>
-                  <feature name="S-headtop-L" position="11.318 -5.822 -0.246"/>
-                  <feature name="S-headtop-BL" position="11.673 -4.475 -4.722"/>
-                  <feature name="S-headtop-B" position="11.779 0.000 -6.727"/>
-                  <feature name="S-headtop-BR" position="11.673 4.475 -4.722"/>
-                  <feature name="S-headtop-R" position="11.318 5.822 -0.246"/>
-                  <feature name="S-headtop-FR" position="11.743 4.546 4.300"/>
+                  <feature name="S-headtop-C" position="14.329 0.000 0.417"/>
+                  <feature name="S-headtop-F" position="11.880 0.000 7.042"/>
+                  <feature name="S-headtop-FL" position="11.592 -4.394 4.811"/>
+                  <feature name="S-headtop-L" position="11.315 -5.819 0.417"/>
+                  <feature name="S-headtop-BL" position="11.782 -4.585 -4.168"/>
+                  <feature name="S-headtop-B" position="12.045 0.000 -6.442"/>
+                  <feature name="S-headtop-BR" position="11.782 4.585 -4.168"/>
+                  <feature name="S-headtop-R" position="11.315 5.819 0.417"/>
+                  <feature name="S-headtop-FR" position="11.592 4.394 4.811"/>
                   <feature name="S-forehead-C" position="7.414 0.000 9.528"/>
                   <feature name="S-forehead-L" position="7.414 -3.336 8.750"/>
                   <feature name="S-forehead-R" position="7.414 3.336 8.746"/>
@@ -75,18 +75,18 @@
                   <feature name="S-underchin-C" position="-6.861 0.000 6.631"/>
                   <feature name="S-chinhollow-C" position="-4.437 0.000 9.640"/>
                   <feature name="S-chinextent-C" position="-6.834 0.000 7.310"/>
-                  <feature name="S-ear-L" position="2.756 -7.635 -0.246"/>
-                  <feature name="S-ear-R" position="2.756 7.635 -0.246"/>
-                  <feature name="S-eartop-L" position="5.631 -6.990 -0.246"/>
-                  <feature name="S-eartop-R" position="5.631 7.007 -0.246"/>
-                  <feature name="S-earlobe-L" position="0.168 -7.780 -0.246"/>
-                  <feature name="S-earlobe-R" position="0.168 7.780 -0.246"/>
+                  <feature name="S-ear-L" position="2.756 -7.048 0.417"/>
+                  <feature name="S-ear-R" position="2.756 7.048 0.417"/>
+                  <feature name="S-eartop-L" position="5.631 -6.977 0.417"/>
+                  <feature name="S-eartop-R" position="5.631 6.978 0.417"/>
+                  <feature name="S-earlobe-L" position="0.168 -7.431 0.417"/>
+                  <feature name="S-earlobe-R" position="0.168 7.431 0.417"/>
                   <feature name="S-cheek-L" position="-0.104 -4.083 8.411"/>
                   <feature name="S-cheek-R" position="-0.104 4.083 8.411"/>
                   <feature name="S-cheekbone-L" position="2.181 -4.601 7.973"/>
                   <feature name="S-cheekbone-R" position="2.181 4.601 7.964"/>
-                  <feature name="S-gonion-L" position="-0.522 -6.265 2.602"/>
-                  <feature name="S-gonion-R" position="-0.522 6.265 2.602"/>
+                  <feature name="S-gonion-L" position="-0.522 -6.181 3.227"/>
+                  <feature name="S-gonion-R" position="-0.522 6.181 3.227"/>
                   <feature name="S-skullback-C" position="5.459 0.000 -8.985"/>
                   <feature name="S-necktopback-C" position="-5.411 0.000 -5.681"/>
                   <feature name="S-upperorbit-L" position="4.883 -2.875 9.301"/>

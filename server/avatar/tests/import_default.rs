@@ -118,6 +118,11 @@ fn sites_lie_on_the_skinned_mesh() {
             worst = (d, s.name.clone());
         }
     }
+    eprintln!(
+        "worst site off the mesh: {} {:.3} mm",
+        worst.1,
+        worst.0 * 1e3
+    );
     assert!(
         worst.0 <= 0.002,
         "{} is {:.2} mm off the mesh",
@@ -184,6 +189,7 @@ fn left_sites_lie_left_of_their_right_twins_and_the_face_is_in_order() {
     let avatar = load_default();
     let world = avatar.asd.rest_world();
     let mut pairs = 0;
+    let mut worst_mirror = (0.0f32, String::new());
     for s in &avatar.asd.sites {
         let Some(t) = twin(&s.name) else { continue };
         let is_left = match s.name.as_bytes() {
@@ -207,6 +213,9 @@ fn left_sites_lie_left_of_their_right_twins_and_the_face_is_in_order() {
         );
         // Twins mirror each other within 1.5 cm.
         let mirrored = Vec3::new(-r.x, r.y, r.z);
+        if (l - mirrored).length() > worst_mirror.0 {
+            worst_mirror = ((l - mirrored).length(), s.name.clone());
+        }
         assert!(
             (l - mirrored).length() < 0.015,
             "{} vs {t}: {l} {r}",
@@ -214,6 +223,11 @@ fn left_sites_lie_left_of_their_right_twins_and_the_face_is_in_order() {
         );
         pairs += 1;
     }
+    eprintln!(
+        "{pairs} left/right pairs, worst mirror mismatch {:.1} mm ({})",
+        worst_mirror.0 * 1e3,
+        worst_mirror.1
+    );
     assert!(pairs > 160, "{pairs} pairs");
     let y = |n: &str| site(&avatar, &world, n).y;
     assert!(y("S-forehead-C") > y("S-nose-C"));

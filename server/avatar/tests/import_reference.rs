@@ -62,6 +62,9 @@ fn compare(name: &str) -> (f32, f32, Vec<(f32, String)>) {
             panic!("{name}: {} not computed", s.name);
         };
         let mine = ours.site_world_position(&our_world, mine).unwrap();
+        if std::env::var_os("SIGNCAST_IMPORT_DEBUG").is_some() {
+            println!("{name} {} ours {mine} theirs {theirs}", s.name);
+        }
         d.push(((mine - theirs).length(), s.name.clone()));
     }
     d.sort_by(|a, b| a.0.total_cmp(&b.0));

@@ -8,7 +8,6 @@
 //! made is reported in [`Synthesis::failures`] and skipped.
 //!
 //! ```
-//! use glam::{Quat, Vec3};
 //! use signcast_synth::{Options, Rig, synthesize_with};
 //! use signcast_sigml::document::{Document, Manual, Sign};
 //!
@@ -18,7 +17,6 @@
 //! assert!(out.failures.is_empty());
 //! assert_eq!(out.clip.signs.len(), 1);
 //! assert!(out.clip.duration > 0.2);
-//! let _ = (Quat::IDENTITY, Vec3::ZERO);
 //! ```
 
 pub mod fingers;
@@ -65,7 +63,8 @@ pub enum SynthError {
 /// Synthesis options.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Options {
-    /// Frame rate the clip will mostly be sampled at (tracks are keyed finer than this).
+    /// Frame rate the clip will mostly be sampled at: the arm tracks are keyed at this rate
+    /// (at least 25 per second) and interpolated in between.
     pub fps: f32,
 }
 
@@ -235,7 +234,6 @@ pub fn zero_morphs(ids: &[String]) -> Vec<signcast_clip::MorphTrack> {
 
 /// Synthesizes every sign of `doc` on the rig's avatar.
 pub fn synthesize_with(doc: &Document, rig: &Rig, options: &Options) -> Synthesis {
-    let _ = options;
     let mut tl = sequence::Timeline::default();
     let mut poses = rig.wait.clone();
     let mut t = 0.0_f32;
@@ -262,7 +260,7 @@ pub fn synthesize_with(doc: &Document, rig: &Rig, options: &Options) -> Synthesi
     }
     tl.duration = t;
     Synthesis {
-        clip: sequence::build_clip(rig, &tl),
+        clip: sequence::build_clip(rig, &tl, options.fps),
         failures,
     }
 }

@@ -218,6 +218,12 @@ fn single_body_target(
         if let Some(t) = torso_touch(sk, rest, site, col) {
             return t;
         }
+        if site == BodySite::Neck {
+            return Target {
+                point: Vec3::new(0.0, (sp.shoulder_y + sp.chin_y) * 0.5, 0.45 * sp.chest_z),
+                hand_point: HandPoint::Default,
+            };
+        }
         let head_site = match site {
             BodySite::Headtop => Some("S-headtop-C"),
             BodySite::Head => Some("S-forehead-C"),

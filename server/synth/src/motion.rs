@@ -165,7 +165,6 @@ impl Stroke {
                 }
             }
         }
-        let _ = &mut rot;
         HandPose { wrist, rot, fingers }
     }
 }

@@ -125,12 +125,12 @@ fn plan_manual(rig: &Rig, m: &Manual, start: f32, prev: &[HandPose; 2]) -> Resul
         location: Some(BodySite::Chest),
         ..BodyLocation::default()
     };
-    let body_point = |b: &BodyLocation, hand: Hand, mirror_x: bool| -> Target {
+    let body_point = |b: &BodyLocation, _hand: Hand, mirror_x: bool| -> Target {
         let mut t = location::body_target(&rig.sk, &rig.rest, &rig.space, b);
         if let Some(hs) = &b.hand_site {
             t.hand_point = HandPoint::Sites(location::hand_sites(hs));
         }
-        if mirror_x || hand == Hand::Nondominant && false {
+        if mirror_x {
             t.point.x = -t.point.x;
         }
         t
@@ -146,10 +146,7 @@ fn plan_manual(rig: &Rig, m: &Manual, start: f32, prev: &[HandPose; 2]) -> Resul
             let t = body_point(&neutral, Hand::Dominant, false);
             init[0] = pose_at(&pd, &t, 0);
             if nd_active {
-                let mut tn = body_point(&neutral, Hand::Nondominant, true);
-                if !both {
-                    tn.point.x += rig.space.horiz * 0.0;
-                }
+                let tn = body_point(&neutral, Hand::Nondominant, true);
                 init[1] = pose_at(&pn, &tn, 1);
                 if two_handed_loc || both {
                     // Two hands at the same neutral point would collide: keep them apart.
@@ -210,10 +207,17 @@ fn plan_manual(rig: &Rig, m: &Manual, start: f32, prev: &[HandPose; 2]) -> Resul
             init[0] = pose_at(&pd, &Target { point: p, hand_point: hp }, 0);
         }
         Some(Location::Constellation(c)) => {
-            let base = c.location.clone().unwrap_or(neutral.clone());
+            let mut base = c.location.clone().unwrap_or(neutral.clone());
+            if base.location == Some(BodySite::Shouldertop) && base.side.is_none() {
+                // A constellation sits in the middle, in front of the shoulders.
+                base.location = Some(BodySite::Shoulders);
+            }
             let centre = body_point(&base, Hand::Dominant, false).point;
+            // Animgen reads the pair the other way round from sigml.md: the first site is
+            // on the non-dominant hand (measured: `advice` puts the dominant's little-finger
+            // side on the other palm).
             let (dsite, nsite) = match &c.sites {
-                Some((a, b)) => (location::hand_sites(a), location::hand_sites(b)),
+                Some((a, b)) => (location::hand_sites(b), location::hand_sites(a)),
                 None => (vec!["H-xP".to_string()], vec!["H-xP".to_string()]),
             };
             let gap = match c.contact {
@@ -394,16 +398,15 @@ pub fn wait_posture(rig_parts: &crate::RigParts<'_>, wait: Option<&signcast_avat
     [first, second]
 }
 
-/// Internal key rate of the sampled arm tracks (keys per second).
-const KEY_RATE: f32 = 50.0;
-
-/// Samples both hands' timelines through IK into a clip of every skeleton bone.
-pub fn build_clip(rig: &Rig, tl: &Timeline) -> Clip {
+/// Samples both hands' timelines through IK into a clip of every skeleton bone, keyed at
+/// `key_rate` keys per second (at least 25).
+pub fn build_clip(rig: &Rig, tl: &Timeline, key_rate: f32) -> Clip {
+    let key_rate = if key_rate.is_finite() { key_rate.clamp(25.0, 1000.0) } else { 25.0 };
     let sk = &rig.sk;
     let n = sk.names.len();
     let dur = tl.duration.max(0.0);
-    let steps = ((dur * KEY_RATE).ceil() as usize).max(1);
-    let mut times: Vec<f32> = (0..=steps).map(|i| (i as f32 / KEY_RATE).min(dur)).collect();
+    let steps = ((dur * key_rate).ceil() as usize).max(1);
+    let mut times: Vec<f32> = (0..=steps).map(|i| (i as f32 / key_rate).min(dur)).collect();
     times.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
     let mut keys: Vec<Vec<Quat>> = vec![Vec::with_capacity(times.len()); n];
     let mut local = sk.bind.clone();

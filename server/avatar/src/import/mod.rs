@@ -244,3 +244,54 @@ pub fn rest_points(def: &AvatarDef) -> Vec<Vec3> {
         })
         .unwrap_or_default()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn avatar(asd: &str) -> ImportedAvatar {
+        ImportedAvatar {
+            name: "t".into(),
+            def: AvatarDef::default(),
+            asd_xml: asd.into(),
+            config_xml: "<config/>".into(),
+            nonmanuals_xml: "<nonmanuals/>".into(),
+            texture: ("t.png".into(), plain_texture()),
+            report: ImportReport {
+                mapping: Mapping::Arp,
+                bones: 0,
+                sites: 0,
+                morphs: Vec::new(),
+                dropped_morphs: Vec::new(),
+                nonmanual_entries: 0,
+                warnings: Vec::new(),
+            },
+        }
+    }
+
+    #[test]
+    fn folder_is_replaced_whole_and_no_temporary_is_left() {
+        let root =
+            std::env::temp_dir().join(format!("signcast-import-unit-{}", std::process::id()));
+        let out = root.join("t");
+        write_folder(&avatar("<first/>"), &out).unwrap();
+        std::fs::write(out.join("stale.txt"), "x").unwrap();
+        write_folder(&avatar("<second/>"), &out).unwrap();
+        assert_eq!(
+            std::fs::read_to_string(out.join("asd.xml")).unwrap(),
+            "<second/>"
+        );
+        assert!(
+            !out.join("stale.txt").exists(),
+            "the old folder is replaced, not merged"
+        );
+        let png = std::fs::read(out.join("t.png")).unwrap();
+        assert_eq!(
+            crate::texture::png_size("t.png", &png).unwrap(),
+            (1024, 1024)
+        );
+        let left: Vec<_> = std::fs::read_dir(&root).unwrap().collect();
+        assert_eq!(left.len(), 1, "only the avatar folder remains");
+        std::fs::remove_dir_all(&root).unwrap();
+    }
+}

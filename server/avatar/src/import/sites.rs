@@ -92,6 +92,32 @@ impl Caster<'_> {
         best.map(|d| (d, origin + dir * d))
     }
 
+    /// The outer surface along a ray from inside: the first hit, then on through every further
+    /// hit that follows within `gap` (clothing over skin), stopping at the first larger gap
+    /// (open air before a hand or an arm held in front).
+    fn cast_layers(&self, origin: Vec3, dir: Vec3, parts: &[Part], gap: f32) -> Option<Vec3> {
+        let dir = dir.normalize_or_zero();
+        let mut hits: Vec<f32> = Vec::new();
+        let mut o = origin;
+        let mut travelled = 0.0;
+        // Successive nearest hits, each search starting just past the previous hit.
+        while let Some((d, p)) = self.cast(o, dir, parts) {
+            let at = travelled + d;
+            if let Some(&last) = hits.last()
+                && at - last > gap
+            {
+                break;
+            }
+            hits.push(at);
+            travelled = at + 1e-5;
+            o = p + dir * 1e-5;
+            if hits.len() > 16 {
+                break;
+            }
+        }
+        hits.last().map(|d| origin + dir * *d)
+    }
+
     /// The surface point nearest to `p`.
     fn closest(&self, p: Vec3, parts: &[Part]) -> Option<Vec3> {
         let mut best: Option<(f32, Vec3)> = None;
@@ -256,12 +282,16 @@ pub fn compute(rig: &Rig, surface: &Surface) -> Vec<SitePoint> {
             } else {
                 Vec3::new(x * half * 0.5, y, z)
             };
-            let p = c.cast_or(o, Vec3::Z, BODY, o);
+            let p = c
+                .cast_layers(o, Vec3::Z, BODY, 0.03)
+                .unwrap_or_else(|| c.cast_or(o, Vec3::Z, BODY, o));
             push(format!("T-{col}{row}"), root, p);
         }
         if row != "S" {
             for (col, dir) in [("LL", Vec3::X), ("RR", -Vec3::X)] {
-                let p = c.cast_or(centre, dir, BODY, centre + dir * half * 0.6);
+                let p = c
+                    .cast_layers(centre, dir, BODY, 0.03)
+                    .unwrap_or_else(|| c.cast_or(centre, dir, BODY, centre + dir * half * 0.6));
                 push(format!("T-{col}{row}"), root, p);
             }
         }
@@ -284,7 +314,19 @@ pub fn compute(rig: &Rig, surface: &Surface) -> Vec<SitePoint> {
         let e = (le + re) / 2.0;
         let sep = (le - re).length().max(0.02);
         let front = e.z + 3.0 * sep;
-        let za = e.z - 1.3 * sep;
+        // The head's axis lies midway between the front of the face and the back of the
+        // skull at brow height (anna: 1.3 eye separations behind the eyes, the fallback).
+        let brow = e.y + 0.29 * sep;
+        let face_z = c
+            .cast(Vec3::new(e.x, brow, front), -Vec3::Z, BODY)
+            .map(|h| h.1.z);
+        let back_z = c
+            .cast(Vec3::new(e.x, brow, e.z - 8.0 * sep), Vec3::Z, BODY)
+            .map(|h| h.1.z);
+        let za = match (face_z, back_z) {
+            (Some(f), Some(b)) if f > b && f - b < 6.0 * sep => (f + b) / 2.0,
+            _ => e.z - 1.3 * sep,
+        };
         let from_front = |x: f32, y: f32, parts: &[Part]| -> Vec3 {
             let o = Vec3::new(e.x + x * sep, y, front);
             c.cast_or(o, -Vec3::Z, parts, Vec3::new(o.x, y, e.z + 0.35 * sep))

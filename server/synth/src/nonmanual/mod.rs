@@ -233,7 +233,7 @@ pub fn apply_with(
     }
     let all: Vec<Envelope> = placed.into_iter().flatten().collect();
 
-    let times = key_times(clip.duration, settings.key_rate);
+    let times = key_times(clip.duration, settings.key_rate, &all);
     clip.morphs = morph_tracks(defs, &all, &times);
     if let Some(mesh) = mesh_morphs {
         let missing: Vec<&str> = defs
@@ -267,8 +267,9 @@ pub fn tiers_start(posture_time: f32, first_attacks: impl Iterator<Item = f32>) 
     }
 }
 
-/// Key times from 0 to `duration` at `rate` per second (the last one at `duration`).
-fn key_times(duration: f32, rate: f32) -> Vec<f32> {
+/// Key times from 0 to `duration` at `rate` per second, plus every envelope's phase
+/// boundaries (so that peaks and the drop after an `endamount` are keyed exactly).
+fn key_times(duration: f32, rate: f32, envs: &[Envelope]) -> Vec<f32> {
     let d = if duration.is_finite() {
         duration.max(0.0)
     } else {
@@ -282,7 +283,15 @@ fn key_times(duration: f32, rate: f32) -> Vec<f32> {
     // Bounded: a clip is minutes long at most, and the count grows with it only linearly.
     let n = (d * rate).ceil() as usize;
     let mut t: Vec<f32> = (0..=n).map(|i| (i as f32 / rate).min(d)).collect();
-    t.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
+    for e in envs {
+        let a1 = e.start + e.attack;
+        let r0 = e.release_start();
+        let r1 = e.end();
+        t.extend([e.start - 1e-3, e.start, a1, r0, r1, r1 + 1e-3]);
+    }
+    t.retain(|x| x.is_finite() && *x >= 0.0 && *x <= d);
+    t.sort_by(f32::total_cmp);
+    t.dedup_by(|a, b| (*a - *b).abs() < 1e-4);
     t
 }
 
