@@ -235,6 +235,16 @@ impl Avatar {
     pub fn cas_morph_ids(&self) -> Vec<String> {
         self.nonmanuals.cas_morph_ids()
     }
+
+    /// The avatar as a glTF binary in metres (asd's skeleton scale), texture embedded: what
+    /// clients and the renderer load (see [`crate::gltf_export`] for the rig contract).
+    pub fn to_glb(&self) -> Result<Vec<u8>, crate::gltf_export::ExportError> {
+        let opts = crate::gltf_export::ExportOptions {
+            metres_per_unit: Some(self.asd.scale),
+            name: self.name.clone(),
+        };
+        crate::gltf_export::to_glb(&self.def, Some(&self.texture.png), &opts)
+    }
 }
 
 /// `DIR/../COMMON/config.xml`.

@@ -124,7 +124,7 @@ fn report_failures(input: &str, doc: &signcast_sigml::Document, synth: &Synthesi
     }
 }
 
-fn read_input(input: &str) -> anyhow::Result<Vec<u8>> {
+pub(crate) fn read_input(input: &str) -> anyhow::Result<Vec<u8>> {
     if input == "-" {
         let mut buf = Vec::new();
         std::io::stdin()

@@ -8,7 +8,7 @@ use anyhow::Context;
 use serde_json::json;
 use signcast_avatar::avatar::Avatar;
 use signcast_avatar::validate::{self, Severity};
-use signcast_avatar::{avatardef, gltf_export};
+use signcast_avatar::avatardef;
 
 /// The avatar subcommands.
 #[derive(Debug, clap::Subcommand)]
@@ -109,11 +109,8 @@ pub fn run(cmd: AvatarCommand) -> anyhow::Result<ExitCode> {
         }
         AvatarCommand::ExportGltf { dir, out, common } => {
             let avatar = load(&dir, &common)?;
-            let opts = gltf_export::ExportOptions {
-                metres_per_unit: Some(avatar.asd.scale),
-                name: avatar.name.clone(),
-            };
-            let glb = gltf_export::to_glb(&avatar.def, Some(&avatar.texture.png), &opts)
+            let glb = avatar
+                .to_glb()
                 .with_context(|| format!("exporting {}", dir.display()))?;
             write_atomically(&out, &glb)?;
             eprintln!("wrote {} ({} bytes)", out.display(), glb.len());

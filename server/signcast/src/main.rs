@@ -7,9 +7,11 @@
 use clap::{Parser, Subcommand};
 
 mod animate_cmd;
+mod avatars;
 mod avatar_cmd;
 mod avatar_import_cmd;
 mod bench_cmd;
+mod render_cmd;
 mod serve;
 mod sigml_cmd;
 
@@ -31,6 +33,8 @@ enum Command {
     Sigml(sigml_cmd::SigmlCommand),
     /// Synthesize SiGML on an avatar and write Animgen-style CAS JSON.
     Animate(animate_cmd::AnimateArgs),
+    /// Render SiGML on an avatar to MP4, animated PNG/GIF or PNG frames (offscreen, wgpu).
+    Render(render_cmd::RenderArgs),
     /// Run the animation service: HTTP/JSON, WebSocket and gRPC.
     Serve(serve::ServeArgs),
     /// Benchmarks that drive a real server on loopback.
@@ -51,6 +55,7 @@ fn main() -> std::process::ExitCode {
         Command::Avatar(cmd) => avatar_cmd::run(cmd),
         Command::Sigml(cmd) => sigml_cmd::run(cmd),
         Command::Animate(args) => animate_cmd::run(args),
+        Command::Render(args) => render_cmd::run(args),
         Command::Serve(args) => serve::run(args),
         Command::Bench(cmd) => bench_cmd::run(cmd),
     };

@@ -183,6 +183,10 @@ fn oscillation(u: f32, amp1: f32, amp2: f32, cycles: f32) -> f32 {
     env * if s >= 0.0 { amp1 * s } else { -amp2 * s }
 }
 
+/// Where a posture change without a new location turns the hand about: 0 the wrist, 1 the palm
+/// centre.
+const POSTURE_PIVOT: f32 = 0.0;
+
 /// Geometry factors of `gesturegeometry` (COMMON's values by default).
 #[derive(Debug, Clone, Copy)]
 pub struct Geometry {
@@ -453,11 +457,13 @@ impl Planner<'_> {
                 let target_wrist = match location.as_ref().and_then(|l| self.target_of(l)) {
                     Some(target) => self.wrist_for(&target, rot, &fingers, &cfg),
                     None => {
+                        // Halfway between keeping the wrist and keeping the palm centre.
                         let palm_before = self.palm_world(&inner_end);
                         let mut p = inner_end.clone();
                         p.rot = rot;
                         p.fingers = fingers.clone();
-                        palm_before - (self.palm_world(&p) - p.wrist)
+                        let keep_palm = palm_before - (self.palm_world(&p) - p.wrist);
+                        inner_end.wrist.lerp(keep_palm, POSTURE_PIVOT)
                     }
                 };
                 let fix = HandPose {
