@@ -10,16 +10,27 @@ use glam::Quat;
 use signcast_client::Model;
 
 fn main() {
-    let path = std::env::var_os("SIGNCAST_DEFAULT_AVATAR").map(PathBuf::from).unwrap_or_else(|| {
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets/default-avatar/avatar.glb")
-    });
+    let path = std::env::var_os("SIGNCAST_DEFAULT_AVATAR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+                .join("../../../shared/assets/default-avatar/avatar.glb")
+        });
     let Ok(bytes) = std::fs::read(&path) else {
-        println!("default avatar not found at {}: skipping (set SIGNCAST_DEFAULT_AVATAR)", path.display());
+        println!(
+            "default avatar not found at {}: skipping (set SIGNCAST_DEFAULT_AVATAR)",
+            path.display()
+        );
         return;
     };
     let t0 = Instant::now();
     let model = Model::from_glb(&bytes).expect("default avatar glb");
-    println!("load: {:.1} ms, {} vertices, {} morphs", t0.elapsed().as_secs_f64() * 1e3, model.vertex_count(), model.morph_names().len());
+    println!(
+        "load: {:.1} ms, {} vertices, {} morphs",
+        t0.elapsed().as_secs_f64() * 1e3,
+        model.vertex_count(),
+        model.morph_names().len()
+    );
     let joints: Vec<String> = model.joint_names().iter().map(|s| s.to_string()).collect();
     let morphs: Vec<String> = model.morph_names().to_vec();
     let binding = model.bind(&joints, &morphs);
@@ -29,10 +40,22 @@ fn main() {
     let mut checksum = 0.0f32;
     for f in 0..frames {
         let t = f as f32 / 25.0;
-        let rotations: Vec<Quat> =
-            (0..joints.len()).map(|j| Quat::from_rotation_x(0.2 * (t + j as f32).sin()) * Quat::from_rotation_z(0.1 * t.cos())).collect();
+        let rotations: Vec<Quat> = (0..joints.len())
+            .map(|j| {
+                Quat::from_rotation_x(0.2 * (t + j as f32).sin())
+                    * Quat::from_rotation_z(0.1 * t.cos())
+            })
+            .collect();
         // Four morphs on at once (mouth and brows), the rest off.
-        let weights: Vec<f32> = (0..morphs.len()).map(|m| if m % 28 == 0 { 0.5 + 0.5 * t.sin() } else { 0.0 }).collect();
+        let weights: Vec<f32> = (0..morphs.len())
+            .map(|m| {
+                if m % 28 == 0 {
+                    0.5 + 0.5 * t.sin()
+                } else {
+                    0.0
+                }
+            })
+            .collect();
         let start = Instant::now();
         skinner.set_pose(&binding, &rotations, &weights);
         let mesh = skinner.skin();

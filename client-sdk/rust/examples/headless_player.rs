@@ -35,11 +35,25 @@ async fn main() -> anyhow::Result<()> {
     };
 
     let mut client = Client::connect(&server).await?;
-    let asset = client.avatar(&avatar).await.with_context(|| format!("fetching avatar {avatar}"))?;
+    let asset = client
+        .avatar(&avatar)
+        .await
+        .with_context(|| format!("fetching avatar {avatar}"))?;
     let model = Model::from_glb(&asset.glb).context("reading the avatar glb")?;
-    println!("avatar {}: {} bones, {} morphs, {} vertices", asset.name, asset.bones.len(), asset.morphs.len(), model.vertex_count());
+    println!(
+        "avatar {}: {} bones, {} morphs, {} vertices",
+        asset.name,
+        asset.bones.len(),
+        asset.morphs.len(),
+        model.vertex_count()
+    );
 
-    let options = v1::StreamOptions { mode: v1::Mode::Paced as i32, fps: 25.0, speed: 1.0, ..Default::default() };
+    let options = v1::StreamOptions {
+        mode: v1::Mode::Paced as i32,
+        fps: 25.0,
+        speed: 1.0,
+        ..Default::default()
+    };
     let mut events = client.stream(&avatar, &sigml, options).await?;
     let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel();
     tokio::spawn(async move {
@@ -70,12 +84,23 @@ async fn main() -> anyhow::Result<()> {
                         match d {
                             Decoded::Header(h) => {
                                 binding = model.bind(&h.bones, &h.morphs);
-                                println!("stream: {} fps, {}/{} bones and {}/{} morphs bound", h.fps, binding.bound_bones(), h.bones.len(), binding.bound_morphs(), h.morphs.len());
+                                println!(
+                                    "stream: {} fps, {}/{} bones and {}/{} morphs bound",
+                                    h.fps,
+                                    binding.bound_bones(),
+                                    h.bones.len(),
+                                    binding.bound_morphs(),
+                                    h.morphs.len()
+                                );
                             }
                             Decoded::Frame(f) => playback.push_frame(f),
                             Decoded::Sign(s) => playback.push_sign(s),
                             Decoded::End(e) => {
-                                println!("stream end: {:?}, {} frames sent", v1::end::Reason::try_from(e.reason), e.frames_sent);
+                                println!(
+                                    "stream end: {:?}, {} frames sent",
+                                    v1::end::Reason::try_from(e.reason),
+                                    e.frames_sent
+                                );
                                 playback.end_of_stream();
                             }
                             _ => {}
@@ -91,7 +116,13 @@ async fn main() -> anyhow::Result<()> {
         }
         let now = start.elapsed().as_secs_f64();
         for s in playback.due_signs(now) {
-            println!("{:7.3} s  sign {} {} {}", now, s.sign, if s.start { "start" } else { "end  " }, s.gloss);
+            println!(
+                "{:7.3} s  sign {} {} {}",
+                now,
+                s.sign,
+                if s.start { "start" } else { "end  " },
+                s.gloss
+            );
         }
         if let Due::Frame { frame, dropped: d } = playback.poll(now) {
             let t0 = Instant::now();
@@ -104,7 +135,11 @@ async fn main() -> anyhow::Result<()> {
         }
     }
     let played = first_shown.map_or(0.0, |t| t.elapsed().as_secs_f64());
-    let fps = if played > 0.0 { shown.saturating_sub(1) as f64 / played } else { 0.0 };
+    let fps = if played > 0.0 {
+        shown.saturating_sub(1) as f64 / played
+    } else {
+        0.0
+    };
     println!(
         "played {shown} frames ({dropped} dropped, {} underruns) in {played:.2} s: {fps:.1} fps achieved; skinning {:.3} ms per frame",
         playback.underruns(),

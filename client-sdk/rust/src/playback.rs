@@ -32,7 +32,11 @@ impl Playback {
     /// `delay`: seconds of frames to buffer before the clock starts (e.g. 0.2); `speed`: 1 is
     /// real time.
     pub fn new(delay: f64, speed: f64) -> Self {
-        let speed = if speed.is_finite() && speed > 0.0 { speed } else { 1.0 };
+        let speed = if speed.is_finite() && speed > 0.0 {
+            speed
+        } else {
+            1.0
+        };
         Playback {
             delay: delay.max(0.0),
             speed,
@@ -91,10 +95,16 @@ impl Playback {
                 _ => return Due::Wait,
             }
         }
-        let Some(clock) = self.clock(now) else { return Due::Wait };
+        let Some(clock) = self.clock(now) else {
+            return Due::Wait;
+        };
         let mut shown = None;
         let mut dropped = 0;
-        while self.frames.front().is_some_and(|f| f.timeline <= clock + 1e-9) {
+        while self
+            .frames
+            .front()
+            .is_some_and(|f| f.timeline <= clock + 1e-9)
+        {
             if shown.is_some() {
                 dropped += 1;
             }
@@ -113,11 +123,18 @@ impl Playback {
 
     /// Sign events whose time has come by wall time `now`.
     pub fn due_signs(&mut self, now: f64) -> Vec<SignEvent> {
-        let Some(clock) = self.clock(now).or_else(|| self.ended.then_some(f64::INFINITY)) else {
+        let Some(clock) = self
+            .clock(now)
+            .or_else(|| self.ended.then_some(f64::INFINITY))
+        else {
             return Vec::new();
         };
         let mut out = Vec::new();
-        while self.signs.front().is_some_and(|s| s.timeline <= clock + 1e-9) {
+        while self
+            .signs
+            .front()
+            .is_some_and(|s| s.timeline <= clock + 1e-9)
+        {
             out.extend(self.signs.pop_front());
         }
         out
@@ -150,10 +167,14 @@ mod tests {
         for i in 3..30 {
             p.push_frame(frame(i, 25.0));
         }
-        let Due::Frame { frame: f, dropped } = p.poll(10.0) else { panic!("should start") };
+        let Due::Frame { frame: f, dropped } = p.poll(10.0) else {
+            panic!("should start")
+        };
         assert_eq!((f.index, dropped), (0, 0));
         // 0.1 s later frames 1 and 2 have passed and 2 is shown; 1 was dropped.
-        let Due::Frame { frame: f, dropped } = p.poll(10.1) else { panic!("frame due") };
+        let Due::Frame { frame: f, dropped } = p.poll(10.1) else {
+            panic!("frame due")
+        };
         assert_eq!((f.index, dropped), (2, 1));
         assert_eq!(p.poll(10.101), Due::Wait);
     }
@@ -164,11 +185,19 @@ mod tests {
         for i in 0..50 {
             p.push_frame(frame(i, 25.0));
         }
-        p.push_sign(SignEvent { start: true, clip: 0, sign: 0, gloss: "a".into(), timeline: 0.5 });
+        p.push_sign(SignEvent {
+            start: true,
+            clip: 0,
+            sign: 0,
+            gloss: "a".into(),
+            timeline: 0.5,
+        });
         p.end_of_stream();
         assert!(matches!(p.poll(0.0), Due::Frame { .. }));
         assert!(p.due_signs(0.2).is_empty(), "0.4 s of timeline at 2× speed");
-        let Due::Frame { frame: f, .. } = p.poll(0.5) else { panic!() };
+        let Due::Frame { frame: f, .. } = p.poll(0.5) else {
+            panic!()
+        };
         assert_eq!(f.index, 25);
         assert_eq!(p.due_signs(0.5).len(), 1);
     }
@@ -180,14 +209,18 @@ mod tests {
             p.push_frame(frame(i, 25.0));
         }
         assert!(matches!(p.poll(0.0), Due::Frame { .. }));
-        let Due::Frame { frame: f, .. } = p.poll(1.0) else { panic!() };
+        let Due::Frame { frame: f, .. } = p.poll(1.0) else {
+            panic!()
+        };
         assert_eq!(f.index, 4);
         assert_eq!(p.underruns(), 1);
         // New data after the stall plays from where it is, not 1 s ahead.
         for i in 5..10 {
             p.push_frame(frame(i, 25.0));
         }
-        let Due::Frame { frame: f, .. } = p.poll(5.0) else { panic!() };
+        let Due::Frame { frame: f, .. } = p.poll(5.0) else {
+            panic!()
+        };
         assert_eq!(f.index, 5);
     }
 }

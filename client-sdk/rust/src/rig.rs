@@ -44,10 +44,16 @@ impl Rig {
                 Err(_) => None,
             };
             let t: [f32; 3] = b.rest_translation.as_slice().try_into().map_err(|_| {
-                ClientError::Protocol(format!("bone {i} ({}): rest_translation needs 3 values", b.name))
+                ClientError::Protocol(format!(
+                    "bone {i} ({}): rest_translation needs 3 values",
+                    b.name
+                ))
             })?;
             let r: [f32; 4] = b.rest_rotation.as_slice().try_into().map_err(|_| {
-                ClientError::Protocol(format!("bone {i} ({}): rest_rotation needs 4 values", b.name))
+                ClientError::Protocol(format!(
+                    "bone {i} ({}): rest_rotation needs 4 values",
+                    b.name
+                ))
             })?;
             bones.push(RigBone {
                 name: b.name.clone(),
@@ -56,7 +62,11 @@ impl Rig {
                 rest_rotation: Quat::from_array(r).normalize(),
             });
         }
-        Ok(Rig { name: asset.name.clone(), bones, morphs: asset.morphs.clone() })
+        Ok(Rig {
+            name: asset.name.clone(),
+            bones,
+            morphs: asset.morphs.clone(),
+        })
     }
 
     /// Index of a bone by name.

@@ -149,7 +149,10 @@ impl Model {
                     joints.len()
                 )));
             }
-            skins.push(Skin { joints, inverse_bind });
+            skins.push(Skin {
+                joints,
+                inverse_bind,
+            });
         }
 
         let mut morph_names: Vec<String> = Vec::new();
@@ -184,19 +187,30 @@ impl Model {
                         .into_f32()
                         .collect();
                     let count = skins.get(si).map_or(0, |s| s.joints.len());
-                    if let Some(v) = joints.iter().position(|j| j.iter().any(|&x| usize::from(x) >= count)) {
-                        return Err(err(format!("{}: vertex {v} names a joint outside skin {si}", at())));
+                    if let Some(v) = joints
+                        .iter()
+                        .position(|j| j.iter().any(|&x| usize::from(x) >= count))
+                    {
+                        return Err(err(format!(
+                            "{}: vertex {v} names a joint outside skin {si}",
+                            at()
+                        )));
                     }
                     (joints, weights)
                 } else {
                     (Vec::new(), Vec::new())
                 };
-                if normals.len() != n || (skin.is_some() && (joints.len() != n || weights.len() != n)) {
+                if normals.len() != n
+                    || (skin.is_some() && (joints.len() != n || weights.len() != n))
+                {
                     return Err(err(format!("{}: attribute counts differ", at())));
                 }
                 let mut targets = Vec::new();
                 for (ti, (p, nm, _)) in reader.read_morph_targets().enumerate() {
-                    let name = names.get(ti).cloned().unwrap_or_else(|| format!("target{ti}"));
+                    let name = names
+                        .get(ti)
+                        .cloned()
+                        .unwrap_or_else(|| format!("target{ti}"));
                     let global = match morph_names.iter().position(|m| *m == name) {
                         Some(g) => g,
                         None => {
@@ -204,8 +218,12 @@ impl Model {
                             morph_names.len() - 1
                         }
                     };
-                    let dp: Vec<Vec3> = p.map(|it| it.map(Vec3::from_array).collect()).unwrap_or_default();
-                    let dn: Vec<Vec3> = nm.map(|it| it.map(Vec3::from_array).collect()).unwrap_or_default();
+                    let dp: Vec<Vec3> = p
+                        .map(|it| it.map(Vec3::from_array).collect())
+                        .unwrap_or_default();
+                    let dn: Vec<Vec3> = nm
+                        .map(|it| it.map(Vec3::from_array).collect())
+                        .unwrap_or_default();
                     let mut t = Target::default();
                     for v in 0..n {
                         let a = dp.get(v).copied().unwrap_or(Vec3::ZERO);
@@ -231,7 +249,14 @@ impl Model {
                 vertex_count += n;
             }
         }
-        Ok(Model { nodes, order, skins, primitives, morph_names, vertex_count })
+        Ok(Model {
+            nodes,
+            order,
+            skins,
+            primitives,
+            morph_names,
+            vertex_count,
+        })
     }
 
     /// Total vertices over all primitives.
@@ -263,8 +288,14 @@ impl Model {
     /// name.
     pub fn bind(&self, bones: &[String], morphs: &[String]) -> Binding {
         Binding {
-            bones: bones.iter().map(|b| self.nodes.iter().position(|n| n.name == *b)).collect(),
-            morphs: morphs.iter().map(|m| self.morph_names.iter().position(|n| n == m)).collect(),
+            bones: bones
+                .iter()
+                .map(|b| self.nodes.iter().position(|n| n.name == *b))
+                .collect(),
+            morphs: morphs
+                .iter()
+                .map(|m| self.morph_names.iter().position(|n| n == m))
+                .collect(),
         }
     }
 
@@ -288,11 +319,19 @@ impl Model {
 
 /// Morph names of a mesh: `extras.targetNames`, the convention three.js and our exporter use.
 fn target_names(mesh: &gltf::Mesh<'_>) -> Vec<String> {
-    let Some(raw) = mesh.extras() else { return Vec::new() };
-    let Ok(v) = serde_json::from_str::<serde_json::Value>(raw.get()) else { return Vec::new() };
+    let Some(raw) = mesh.extras() else {
+        return Vec::new();
+    };
+    let Ok(v) = serde_json::from_str::<serde_json::Value>(raw.get()) else {
+        return Vec::new();
+    };
     v.get("targetNames")
         .and_then(|t| t.as_array())
-        .map(|a| a.iter().map(|s| s.as_str().unwrap_or_default().to_string()).collect())
+        .map(|a| {
+            a.iter()
+                .map(|s| s.as_str().unwrap_or_default().to_string())
+                .collect()
+        })
         .unwrap_or_default()
 }
 
@@ -391,7 +430,9 @@ impl Skinner<'_> {
     pub fn skin(&mut self) -> &SkinnedMesh {
         let model = self.model;
         for &i in &model.order {
-            let Some(n) = model.nodes.get(i) else { continue };
+            let Some(n) = model.nodes.get(i) else {
+                continue;
+            };
             let r = self.rotations.get(i).copied().unwrap_or(n.rotation);
             let local = Mat4::from_scale_rotation_translation(n.scale, r, n.translation);
             let parent = n.parent.and_then(|p| self.world.get(p)).copied();
@@ -423,17 +464,28 @@ impl Skinner<'_> {
                     }
                 }
             }
-            let Some(out_p) = self.out.positions.get_mut(prim.offset..prim.offset + count) else { continue };
-            let Some(out_n) = self.out.normals.get_mut(prim.offset..prim.offset + count) else { continue };
+            let Some(out_p) = self.out.positions.get_mut(prim.offset..prim.offset + count) else {
+                continue;
+            };
+            let Some(out_n) = self.out.normals.get_mut(prim.offset..prim.offset + count) else {
+                continue;
+            };
             match prim.skin.and_then(|s| model.skins.get(s)) {
                 Some(skin) => {
                     self.joint_mats.clear();
-                    self.joint_mats.extend(skin.joints.iter().zip(&skin.inverse_bind).map(|(&j, ibm)| {
-                        self.world.get(j).copied().unwrap_or(Mat4::IDENTITY) * *ibm
-                    }));
+                    self.joint_mats
+                        .extend(skin.joints.iter().zip(&skin.inverse_bind).map(|(&j, ibm)| {
+                            self.world.get(j).copied().unwrap_or(Mat4::IDENTITY) * *ibm
+                        }));
                     let mats = &self.joint_mats;
-                    let inputs = self.scratch_p.iter().zip(&self.scratch_n).zip(prim.joints.iter().zip(&prim.weights));
-                    for (((p, n), (j, w)), (op, on)) in inputs.zip(out_p.iter_mut().zip(out_n.iter_mut())) {
+                    let inputs = self
+                        .scratch_p
+                        .iter()
+                        .zip(&self.scratch_n)
+                        .zip(prim.joints.iter().zip(&prim.weights));
+                    for (((p, n), (j, w)), (op, on)) in
+                        inputs.zip(out_p.iter_mut().zip(out_n.iter_mut()))
+                    {
                         let m = blend(mats, j, w);
                         *op = m.transform_point3(*p);
                         *on = m.transform_vector3(*n).normalize_or_zero();
@@ -441,7 +493,13 @@ impl Skinner<'_> {
                 }
                 None => {
                     let m = self.world.get(prim.node).copied().unwrap_or(Mat4::IDENTITY);
-                    for (((p, n), op), on) in self.scratch_p.iter().zip(&self.scratch_n).zip(out_p).zip(out_n) {
+                    for (((p, n), op), on) in self
+                        .scratch_p
+                        .iter()
+                        .zip(&self.scratch_n)
+                        .zip(out_p)
+                        .zip(out_n)
+                    {
                         *op = m.transform_point3(*p);
                         *on = m.transform_vector3(*n).normalize_or_zero();
                     }

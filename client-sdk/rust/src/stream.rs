@@ -3,8 +3,8 @@
 //! and morphs (see the top of `signcast.proto`).
 
 use glam::Quat;
-use signcast_proto::v1::{self, stream_event::Event};
 use signcast_proto::rotation;
+use signcast_proto::v1::{self, stream_event::Event};
 
 use crate::ClientError;
 
@@ -71,7 +71,9 @@ impl StreamDecoder {
     /// before a header or clip start, an unknown rotation encoding, or a frame whose value
     /// counts do not match the header (key frame) or the clip's moving lists.
     pub fn apply(&mut self, ev: v1::StreamEvent) -> Result<Vec<Decoded>, ClientError> {
-        let Some(ev) = ev.event else { return Ok(Vec::new()) };
+        let Some(ev) = ev.event else {
+            return Ok(Vec::new());
+        };
         Ok(match ev {
             Event::Header(h) => {
                 if !h.rotation_encoding.is_empty() && h.rotation_encoding != rotation::ENCODING {
@@ -88,7 +90,9 @@ impl StreamDecoder {
             }
             Event::ClipStart(c) => {
                 if self.header.is_none() {
-                    return Err(ClientError::Protocol("clip start before the stream header".into()));
+                    return Err(ClientError::Protocol(
+                        "clip start before the stream header".into(),
+                    ));
                 }
                 if let Some(prev) = &self.clip {
                     self.clip_offset += f64::from(prev.duration);
@@ -114,18 +118,26 @@ impl StreamDecoder {
             Event::State(s) => vec![Decoded::State(s)],
             Event::End(e) => vec![Decoded::End(e)],
             Event::Error(e) => {
-                return Err(ClientError::Server { code: e.code, message: e.message });
+                return Err(ClientError::Server {
+                    code: e.code,
+                    message: e.message,
+                });
             }
         })
     }
 
     fn frame(&mut self, f: v1::Frame) -> Result<PoseFrame, ClientError> {
         let Some(clip) = &self.clip else {
-            return Err(ClientError::Protocol(format!("frame {} before any clip start", f.index)));
+            return Err(ClientError::Protocol(format!(
+                "frame {} before any clip start",
+                f.index
+            )));
         };
         let at = || format!("clip {} frame {}", f.clip, f.index);
         if f.key {
-            if f.rotations.len() != self.rotations.len() || f.morph_weights.len() != self.weights.len() {
+            if f.rotations.len() != self.rotations.len()
+                || f.morph_weights.len() != self.weights.len()
+            {
                 return Err(ClientError::Protocol(format!(
                     "{}: key frame has {} rotations and {} weights, the header {} bones and {} morphs",
                     at(),
@@ -140,7 +152,9 @@ impl StreamDecoder {
             }
             self.weights.copy_from_slice(&f.morph_weights);
         } else {
-            if f.rotations.len() != clip.moving_bones.len() || f.morph_weights.len() != clip.moving_morphs.len() {
+            if f.rotations.len() != clip.moving_bones.len()
+                || f.morph_weights.len() != clip.moving_morphs.len()
+            {
                 return Err(ClientError::Protocol(format!(
                     "{}: {} rotations and {} weights for {} moving bones and {} moving morphs",
                     at(),
@@ -151,17 +165,18 @@ impl StreamDecoder {
                 )));
             }
             for (&b, &r) in clip.moving_bones.iter().zip(&f.rotations) {
-                let slot = self
-                    .rotations
-                    .get_mut(b as usize)
-                    .ok_or_else(|| ClientError::Protocol(format!("{}: moving bone {b} is not in the header", at())))?;
+                let slot = self.rotations.get_mut(b as usize).ok_or_else(|| {
+                    ClientError::Protocol(format!("{}: moving bone {b} is not in the header", at()))
+                })?;
                 *slot = Quat::from_array(rotation::decode(r));
             }
             for (&m, &w) in clip.moving_morphs.iter().zip(&f.morph_weights) {
-                let slot = self
-                    .weights
-                    .get_mut(m as usize)
-                    .ok_or_else(|| ClientError::Protocol(format!("{}: moving morph {m} is not in the header", at())))?;
+                let slot = self.weights.get_mut(m as usize).ok_or_else(|| {
+                    ClientError::Protocol(format!(
+                        "{}: moving morph {m} is not in the header",
+                        at()
+                    ))
+                })?;
                 *slot = w;
             }
         }

@@ -33,7 +33,9 @@ impl Client {
             .await
             .map_err(|e| ClientError::Connect(format!("{url}: {e}")))?;
         // Avatars are a few MB: lift tonic's 4 MB default.
-        Ok(Client { grpc: grpc.max_decoding_message_size(256 << 20) })
+        Ok(Client {
+            grpc: grpc.max_decoding_message_size(256 << 20),
+        })
     }
 
     /// The avatars the server holds.
@@ -41,7 +43,12 @@ impl Client {
     /// # Errors
     /// [`ClientError::Rpc`] from the server.
     pub async fn list_avatars(&mut self) -> Result<Vec<v1::AvatarSummary>, ClientError> {
-        Ok(self.grpc.list_avatars(v1::ListAvatarsRequest {}).await?.into_inner().avatars)
+        Ok(self
+            .grpc
+            .list_avatars(v1::ListAvatarsRequest {})
+            .await?
+            .into_inner()
+            .avatars)
     }
 
     /// One avatar's rig and glb.
@@ -49,7 +56,19 @@ impl Client {
     /// # Errors
     /// [`ClientError::Rpc`] from the server (e.g. unknown avatar).
     pub async fn avatar(&mut self, name: &str) -> Result<v1::AvatarAsset, ClientError> {
-        let req = v1::GetAvatarRequest { name: name.to_string(), skip_glb: false };
+        let req = v1::GetAvatarRequest {
+            name: name.to_string(),
+            skip_glb: false,
+        };
+        Ok(self.grpc.get_avatar(req).await?.into_inner())
+    }
+
+    /// One avatar's rig only (no glb).
+    ///
+    /// # Errors
+    /// [`ClientError::Rpc`] from the server (e.g. unknown avatar).
+    pub async fn rig(&mut self, name: &str) -> Result<v1::AvatarAsset, ClientError> {
+        let req = v1::GetAvatarRequest { name: name.to_string(), skip_glb: true };
         Ok(self.grpc.get_avatar(req).await?.into_inner())
     }
 
@@ -63,7 +82,11 @@ impl Client {
         sigml: &str,
         options: v1::StreamOptions,
     ) -> Result<EventStream, ClientError> {
-        let req = v1::StreamRequest { avatar: avatar.to_string(), sigml: sigml.to_string(), options: Some(options) };
+        let req = v1::StreamRequest {
+            avatar: avatar.to_string(),
+            sigml: sigml.to_string(),
+            options: Some(options),
+        };
         let events = self.grpc.stream(req).await?.into_inner();
         Ok(Box::pin(events.map(|r| r.map_err(ClientError::from))))
     }
@@ -82,7 +105,9 @@ impl SessionSender {
     /// [`ClientError::Closed`] when the session has ended.
     pub fn send(&self, command: Command) -> Result<(), ClientError> {
         self.tx
-            .send(v1::SessionCommand { command: Some(command) })
+            .send(v1::SessionCommand {
+                command: Some(command),
+            })
             .map_err(|_| ClientError::Closed)
     }
 }
@@ -97,8 +122,13 @@ pub async fn websocket_session(
     url: &str,
     start: v1::SessionStart,
 ) -> Result<(SessionSender, EventStream), ClientError> {
-    let mut req = url.into_client_request().map_err(|e| ClientError::Connect(format!("{url}: {e}")))?;
-    req.headers_mut().insert("sec-websocket-protocol", HeaderValue::from_static(PROTO_SUBPROTOCOL));
+    let mut req = url
+        .into_client_request()
+        .map_err(|e| ClientError::Connect(format!("{url}: {e}")))?;
+    req.headers_mut().insert(
+        "sec-websocket-protocol",
+        HeaderValue::from_static(PROTO_SUBPROTOCOL),
+    );
     let (ws, resp) = tokio_tungstenite::connect_async(req)
         .await
         .map_err(|e| ClientError::Connect(format!("{url}: {e}")))?;
@@ -108,17 +138,25 @@ pub async fn websocket_session(
         .and_then(|v| v.to_str().ok())
         .is_some_and(|v| v == PROTO_SUBPROTOCOL);
     if !agreed {
-        return Err(ClientError::Connect(format!("{url}: the server did not accept subprotocol {PROTO_SUBPROTOCOL}")));
+        return Err(ClientError::Connect(format!(
+            "{url}: the server did not accept subprotocol {PROTO_SUBPROTOCOL}"
+        )));
     }
     let (mut sink, stream) = ws.split();
     let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel::<v1::SessionCommand>();
-    let first = v1::SessionCommand { command: Some(Command::Start(start)) };
+    let first = v1::SessionCommand {
+        command: Some(Command::Start(start)),
+    };
     sink.send(tungstenite::Message::Binary(first.encode_to_vec().into()))
         .await
         .map_err(|e| ClientError::Connect(format!("{url}: sending start: {e}")))?;
     tokio::spawn(async move {
         while let Some(cmd) = rx.recv().await {
-            if sink.send(tungstenite::Message::Binary(cmd.encode_to_vec().into())).await.is_err() {
+            if sink
+                .send(tungstenite::Message::Binary(cmd.encode_to_vec().into()))
+                .await
+                .is_err()
+            {
                 break;
             }
         }
@@ -126,12 +164,14 @@ pub async fn websocket_session(
     });
     let events = stream.filter_map(|msg| async move {
         match msg {
-            Ok(tungstenite::Message::Binary(b)) => {
-                Some(v1::StreamEvent::decode(b).map_err(|e| ClientError::Protocol(format!("not a StreamEvent: {e}"))))
-            }
-            Ok(tungstenite::Message::Text(t)) => {
-                Some(Err(ClientError::Protocol(format!("text message on a binary session: {}", t.as_str()))))
-            }
+            Ok(tungstenite::Message::Binary(b)) => Some(
+                v1::StreamEvent::decode(b)
+                    .map_err(|e| ClientError::Protocol(format!("not a StreamEvent: {e}"))),
+            ),
+            Ok(tungstenite::Message::Text(t)) => Some(Err(ClientError::Protocol(format!(
+                "text message on a binary session: {}",
+                t.as_str()
+            )))),
             Ok(_) => None,
             Err(tungstenite::Error::ConnectionClosed) => None,
             Err(e) => Some(Err(ClientError::Protocol(format!("websocket: {e}")))),

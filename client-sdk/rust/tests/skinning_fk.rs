@@ -27,19 +27,42 @@ fn bone(name: &str, parent: &str, t: Vec3, r: Quat) -> Bone {
 fn avatar() -> AvatarDef {
     let mut d = AvatarDef {
         skeleton: vec![
-            bone("ROOT", "", Vec3::new(0.0, 1.0, 0.0), Quat::from_rotation_z(1.2)),
-            bone("SPI1", "ROOT", Vec3::new(0.5, 0.0, 0.0), Quat::from_rotation_y(0.4)),
-            bone("HEAD", "SPI1", Vec3::new(0.4, 0.1, 0.0), Quat::from_rotation_x(0.7)),
+            bone(
+                "ROOT",
+                "",
+                Vec3::new(0.0, 1.0, 0.0),
+                Quat::from_rotation_z(1.2),
+            ),
+            bone(
+                "SPI1",
+                "ROOT",
+                Vec3::new(0.5, 0.0, 0.0),
+                Quat::from_rotation_y(0.4),
+            ),
+            bone(
+                "HEAD",
+                "SPI1",
+                Vec3::new(0.4, 0.1, 0.0),
+                Quat::from_rotation_x(0.7),
+            ),
         ],
         ..AvatarDef::default()
     };
     let world = skinning::bind_world(&d);
-    let weights: [&[(usize, f32)]; 4] =
-        [&[(0, 1.0)], &[(0, 0.5), (1, 0.5)], &[(0, 0.2), (1, 0.3), (2, 0.5)], &[(2, 1.0)]];
+    let weights: [&[(usize, f32)]; 4] = [
+        &[(0, 1.0)],
+        &[(0, 0.5), (1, 0.5)],
+        &[(0, 0.2), (1, 0.3), (2, 0.5)],
+        &[(2, 1.0)],
+    ];
     let names = ["ROOT", "SPI1", "HEAD"];
     let vertices = (0..8)
         .map(|i| {
-            let p = Vec3::new((i % 2) as f32 * 0.3 - 0.1, 1.0 + (i / 2) as f32 * 0.25, 0.05 * i as f32);
+            let p = Vec3::new(
+                (i % 2) as f32 * 0.3 - 0.1,
+                1.0 + (i / 2) as f32 * 0.25,
+                0.05 * i as f32,
+            );
             let links = weights[i / 2]
                 .iter()
                 .map(|&(b, w)| Link {
@@ -62,8 +85,18 @@ fn avatar() -> AvatarDef {
         morphs: vec![Morph {
             name: "jawd".into(),
             entries: vec![
-                MorphEntry { vertex: 5, weight: 1.0, offset: Vec3::new(0.0, -0.05, 0.02), normal: Vec3::Y },
-                MorphEntry { vertex: 7, weight: 1.0, offset: Vec3::new(0.03, 0.0, 0.0), normal: Vec3::Y },
+                MorphEntry {
+                    vertex: 5,
+                    weight: 1.0,
+                    offset: Vec3::new(0.0, -0.05, 0.02),
+                    normal: Vec3::Y,
+                },
+                MorphEntry {
+                    vertex: 7,
+                    weight: 1.0,
+                    offset: Vec3::new(0.03, 0.0, 0.0),
+                    normal: Vec3::Y,
+                },
             ],
         }],
     }];
@@ -83,13 +116,24 @@ fn posed_world(def: &AvatarDef, rotations: &[Quat]) -> Vec<Rigid> {
         .skeleton
         .iter()
         .zip(rotations)
-        .map(|(b, &r)| Rigid { rotation: r, translation: b.translation })
+        .map(|(b, &r)| Rigid {
+            rotation: r,
+            translation: b.translation,
+        })
         .collect();
     skinning::world_transforms(&locals, &def.parent_indices())
 }
 
 fn glb(def: &AvatarDef) -> Vec<u8> {
-    to_glb(def, None, &ExportOptions { metres_per_unit: Some(1.0), name: "test".into() }).unwrap()
+    to_glb(
+        def,
+        None,
+        &ExportOptions {
+            metres_per_unit: Some(1.0),
+            name: "test".into(),
+        },
+    )
+    .unwrap()
 }
 
 #[test]
@@ -116,7 +160,10 @@ fn skinned_positions_and_normals_equal_forward_kinematics() {
             got.positions[i],
             want.positions[i]
         );
-        assert!(got.normals[i].distance(want.normals[i]) < 1e-4, "normal {i}");
+        assert!(
+            got.normals[i].distance(want.normals[i]) < 1e-4,
+            "normal {i}"
+        );
     }
     // The pose really moved the mesh (so the comparison above means something).
     assert!(got.positions[7].distance(rest.positions[7]) > 0.05);
@@ -154,7 +201,11 @@ fn morph_targets_move_vertices_before_skinning() {
             moved += l.weight * (posed[b].rotation * bind[b].rotation.inverse() * d);
         }
         let want = unmorphed.positions[gl] + amount * moved;
-        assert!(got.positions[gl].distance(want) < 1e-5, "vertex {gl}: {} vs {want}", got.positions[gl]);
+        assert!(
+            got.positions[gl].distance(want) < 1e-5,
+            "vertex {gl}: {} vs {want}",
+            got.positions[gl]
+        );
         assert!(got.positions[gl].distance(unmorphed.positions[gl]) > 0.01);
     }
     // Vertices the morph does not touch are where plain skinning puts them.

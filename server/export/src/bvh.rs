@@ -60,19 +60,35 @@ pub fn to_bvh(clip: &Clip, parents: &[Option<usize>], fps: f32) -> Result<String
     }
 
     let frames = clip.frame_count(fps);
-    let _ = write!(out, "MOTION\nFrames: {frames}\nFrame Time: {:.6}\n", 1.0 / fps);
+    let _ = write!(
+        out,
+        "MOTION\nFrames: {frames}\nFrame Time: {:.6}\n",
+        1.0 / fps
+    );
     let mut pose = Pose::default();
     let mut it = clip.frames(fps);
     while it.next_into(&mut pose).is_some() {
         let mut line = String::new();
         for &(bone, position) in &channels {
-            let t = bone.and_then(|b| clip.bones.get(b)).map_or(glam::Vec3::ZERO, |b| b.rest_translation);
+            let t = bone
+                .and_then(|b| clip.bones.get(b))
+                .map_or(glam::Vec3::ZERO, |b| b.rest_translation);
             if position {
                 let _ = write!(line, "{} {} {} ", num(t.x), num(t.y), num(t.z));
             }
-            let q = bone.and_then(|b| pose.rotations.get(b)).copied().unwrap_or_default().normalize();
+            let q = bone
+                .and_then(|b| pose.rotations.get(b))
+                .copied()
+                .unwrap_or_default()
+                .normalize();
             let (z, x, y) = q.to_euler(EulerRot::ZXY);
-            let _ = write!(line, "{} {} {} ", num(z.to_degrees()), num(x.to_degrees()), num(y.to_degrees()));
+            let _ = write!(
+                line,
+                "{} {} {} ",
+                num(z.to_degrees()),
+                num(x.to_degrees()),
+                num(y.to_degrees())
+            );
         }
         out.push_str(line.trim_end());
         out.push('\n');
@@ -90,20 +106,33 @@ fn write_joint(
     channels: &mut Vec<(Option<usize>, bool)>,
 ) {
     let pad = "\t".repeat(depth);
-    let Some(track) = clip.bones.get(bone) else { return };
+    let Some(track) = clip.bones.get(bone) else {
+        return;
+    };
     let t = track.rest_translation;
-    let _ = writeln!(out, "{pad}{} {}", if root { "ROOT" } else { "JOINT" }, bvh_name(&track.bone, bone));
+    let _ = writeln!(
+        out,
+        "{pad}{} {}",
+        if root { "ROOT" } else { "JOINT" },
+        bvh_name(&track.bone, bone)
+    );
     let _ = writeln!(out, "{pad}{{");
     let _ = writeln!(out, "{pad}\tOFFSET {} {} {}", num(t.x), num(t.y), num(t.z));
     if root {
-        let _ = writeln!(out, "{pad}\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation");
+        let _ = writeln!(
+            out,
+            "{pad}\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"
+        );
     } else {
         let _ = writeln!(out, "{pad}\tCHANNELS 3 Zrotation Xrotation Yrotation");
     }
     channels.push((Some(bone), root));
     let kids = children.get(bone).map(Vec::as_slice).unwrap_or(&[]);
     if kids.is_empty() {
-        let _ = writeln!(out, "{pad}\tEnd Site\n{pad}\t{{\n{pad}\t\tOFFSET 0 0 0\n{pad}\t}}");
+        let _ = writeln!(
+            out,
+            "{pad}\tEnd Site\n{pad}\t{{\n{pad}\t\tOFFSET 0 0 0\n{pad}\t}}"
+        );
     }
     for &c in kids {
         write_joint(out, clip, children, c, depth + 1, false, channels);
@@ -115,9 +144,19 @@ fn write_joint(
 fn bvh_name(name: &str, index: usize) -> String {
     let s: String = name
         .chars()
-        .map(|c| if c.is_whitespace() || c == '{' || c == '}' { '_' } else { c })
+        .map(|c| {
+            if c.is_whitespace() || c == '{' || c == '}' {
+                '_'
+            } else {
+                c
+            }
+        })
         .collect();
-    if s.is_empty() { format!("bone{index}") } else { s }
+    if s.is_empty() {
+        format!("bone{index}")
+    } else {
+        s
+    }
 }
 
 /// A number without exponent notation (BVH readers expect plain decimals).
@@ -125,5 +164,9 @@ fn num(v: f32) -> String {
     let v = if v.is_finite() { v } else { 0.0 };
     let s = format!("{v:.6}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" || s.is_empty() { "0".into() } else { s.into() }
+    if s == "-0" || s.is_empty() {
+        "0".into()
+    } else {
+        s.into()
+    }
 }

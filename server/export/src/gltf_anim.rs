@@ -20,9 +20,10 @@ pub fn to_gltf_with_animation(glb: &[u8], clip: &Clip, fps: f32) -> Result<Vec<u
     if !(fps.is_finite() && fps > 0.0) {
         return Err(ExportError::FrameRate(fps));
     }
-    let parsed = gltf::Glb::from_slice(glb).map_err(|e| ExportError::Glb(format!("not a binary glTF: {e}")))?;
-    let mut doc: Value =
-        serde_json::from_slice(&parsed.json).map_err(|e| ExportError::Glb(format!("JSON chunk: {e}")))?;
+    let parsed = gltf::Glb::from_slice(glb)
+        .map_err(|e| ExportError::Glb(format!("not a binary glTF: {e}")))?;
+    let mut doc: Value = serde_json::from_slice(&parsed.json)
+        .map_err(|e| ExportError::Glb(format!("JSON chunk: {e}")))?;
     let mut bin: Vec<u8> = parsed.bin.map(|b| b.into_owned()).unwrap_or_default();
 
     // Sample every frame once.
@@ -37,20 +38,36 @@ pub fn to_gltf_with_animation(glb: &[u8], clip: &Clip, fps: f32) -> Result<Vec<u
 
     let node_names: Vec<String> = doc["nodes"]
         .as_array()
-        .map(|a| a.iter().map(|n| n["name"].as_str().unwrap_or_default().to_string()).collect())
+        .map(|a| {
+            a.iter()
+                .map(|n| n["name"].as_str().unwrap_or_default().to_string())
+                .collect()
+        })
         .unwrap_or_default();
     let bone_nodes: Vec<(usize, usize)> = clip
         .bones
         .iter()
         .enumerate()
-        .filter_map(|(b, track)| node_names.iter().position(|n| *n == track.bone).map(|n| (b, n)))
+        .filter_map(|(b, track)| {
+            node_names
+                .iter()
+                .position(|n| *n == track.bone)
+                .map(|n| (b, n))
+        })
         .collect();
     // Mesh nodes whose targets the clip drives: (node, per target the clip morph or None).
     let mut morph_nodes: Vec<(usize, Vec<Option<usize>>)> = Vec::new();
     if let Some(nodes) = doc["nodes"].as_array() {
         for (ni, node) in nodes.iter().enumerate() {
-            let Some(mesh) = node["mesh"].as_u64().and_then(|m| doc["meshes"].get(m as usize)) else { continue };
-            let count = mesh["primitives"][0]["targets"].as_array().map_or(0, Vec::len);
+            let Some(mesh) = node["mesh"]
+                .as_u64()
+                .and_then(|m| doc["meshes"].get(m as usize))
+            else {
+                continue;
+            };
+            let count = mesh["primitives"][0]["targets"]
+                .as_array()
+                .map_or(0, Vec::len);
             if count == 0 {
                 continue;
             }
@@ -72,7 +89,11 @@ pub fn to_gltf_with_animation(glb: &[u8], clip: &Clip, fps: f32) -> Result<Vec<u
 
     let mut accessors = take_array(&mut doc, "accessors");
     let mut views = take_array(&mut doc, "bufferViews");
-    let mut add = |bin: &mut Vec<u8>, values: &[f32], kind: &str, count: usize, minmax: Option<(f32, f32)>| {
+    let mut add = |bin: &mut Vec<u8>,
+                   values: &[f32],
+                   kind: &str,
+                   count: usize,
+                   minmax: Option<(f32, f32)>| {
         while bin.len() % 4 != 0 {
             bin.push(0);
         }
@@ -99,7 +120,12 @@ pub fn to_gltf_with_animation(glb: &[u8], clip: &Clip, fps: f32) -> Result<Vec<u
         let values: Vec<f32> = poses
             .iter()
             .flat_map(|p| {
-                let q = p.rotations.get(bone).copied().unwrap_or_default().normalize();
+                let q = p
+                    .rotations
+                    .get(bone)
+                    .copied()
+                    .unwrap_or_default()
+                    .normalize();
                 // Same hemisphere as the previous key is not needed for LINEAR (slerp takes the
                 // short way), but a normalised quaternion is required by the spec.
                 q.to_array()
@@ -107,16 +133,26 @@ pub fn to_gltf_with_animation(glb: &[u8], clip: &Clip, fps: f32) -> Result<Vec<u
             .collect();
         let output = add(&mut bin, &values, "VEC4", poses.len(), None);
         samplers.push(json!({"input": input, "output": output, "interpolation": "LINEAR"}));
-        channels.push(json!({"sampler": samplers.len() - 1, "target": {"node": node, "path": "rotation"}}));
+        channels.push(
+            json!({"sampler": samplers.len() - 1, "target": {"node": node, "path": "rotation"}}),
+        );
     }
     for (node, map) in &morph_nodes {
         let values: Vec<f32> = poses
             .iter()
-            .flat_map(|p| map.iter().map(|m| m.and_then(|m| p.morph_weights.get(m)).copied().unwrap_or(0.0)))
+            .flat_map(|p| {
+                map.iter().map(|m| {
+                    m.and_then(|m| p.morph_weights.get(m))
+                        .copied()
+                        .unwrap_or(0.0)
+                })
+            })
             .collect();
         let output = add(&mut bin, &values, "SCALAR", values.len(), None);
         samplers.push(json!({"input": input, "output": output, "interpolation": "LINEAR"}));
-        channels.push(json!({"sampler": samplers.len() - 1, "target": {"node": node, "path": "weights"}}));
+        channels.push(
+            json!({"sampler": samplers.len() - 1, "target": {"node": node, "path": "weights"}}),
+        );
     }
     doc["accessors"] = Value::Array(accessors);
     doc["bufferViews"] = Value::Array(views);
@@ -152,7 +188,10 @@ fn write_glb(doc: &Value, bin: &[u8]) -> Result<Vec<u8>, ExportError> {
         json.push(b' ');
     }
     let total = 12 + 8 + json.len() + 8 + bin.len();
-    let len32 = |n: usize| u32::try_from(n).map_err(|_| ExportError::Glb(format!("{total} bytes: too large for a glb")));
+    let len32 = |n: usize| {
+        u32::try_from(n)
+            .map_err(|_| ExportError::Glb(format!("{total} bytes: too large for a glb")))
+    };
     let mut out = Vec::with_capacity(total);
     out.extend_from_slice(b"glTF");
     out.extend_from_slice(&2u32.to_le_bytes());

@@ -12,8 +12,19 @@ pub fn to_vtt(clip: &Clip) -> String {
         let start = finite(s.start).max(0.0);
         let end = finite(s.end).max(start + 0.001);
         let text = escape(&s.gloss);
-        let text = if text.trim().is_empty() { format!("sign {}", i + 1) } else { text };
-        let _ = write!(out, "\n{}\n{} --> {}\n{}\n", i + 1, timestamp(start), timestamp(end), text);
+        let text = if text.trim().is_empty() {
+            format!("sign {}", i + 1)
+        } else {
+            text
+        };
+        let _ = write!(
+            out,
+            "\n{}\n{} --> {}\n{}\n",
+            i + 1,
+            timestamp(start),
+            timestamp(end),
+            text
+        );
     }
     out
 }
@@ -25,7 +36,13 @@ fn finite(v: f32) -> f64 {
 /// `hh:mm:ss.ttt`.
 fn timestamp(seconds: f64) -> String {
     let ms = (seconds * 1000.0).round() as u64;
-    format!("{:02}:{:02}:{:02}.{:03}", ms / 3_600_000, ms / 60_000 % 60, ms / 1000 % 60, ms % 1000)
+    format!(
+        "{:02}:{:02}:{:02}.{:03}",
+        ms / 3_600_000,
+        ms / 60_000 % 60,
+        ms / 1000 % 60,
+        ms % 1000
+    )
 }
 
 fn escape(text: &str) -> String {

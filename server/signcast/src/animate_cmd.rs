@@ -50,7 +50,10 @@ pub struct AnimateArgs {
 
 pub fn run(args: AnimateArgs) -> anyhow::Result<ExitCode> {
     if !(args.fps.is_finite() && args.fps > 0.0 && args.fps <= 1000.0) {
-        anyhow::bail!("--fps must be a positive number up to 1000, got {}", args.fps);
+        anyhow::bail!(
+            "--fps must be a positive number up to 1000, got {}",
+            args.fps
+        );
     }
     let dir = args.avatar_dir.join(&args.avatar);
     let common = args
@@ -61,7 +64,6 @@ pub fn run(args: AnimateArgs) -> anyhow::Result<ExitCode> {
         .with_context(|| format!("loading avatar {}", dir.display()))?;
     let rig = Rig::new(&avatar.asd, &avatar.config)
         .with_context(|| format!("preparing avatar {} for synthesis", dir.display()))?;
-    let morphs = avatar.cas_morph_ids();
     let options = Options { fps: args.fps };
     let mut any_failed = false;
     if let Some(out_dir) = &args.corpus_out {
@@ -81,7 +83,12 @@ pub fn run(args: AnimateArgs) -> anyhow::Result<ExitCode> {
             }
         }
         let mut synth = signcast_synth::synthesize_with(&parsed.document, &rig, &options);
-        synth.clip.morphs = signcast_synth::zero_morphs(&morphs);
+        signcast_synth::nonmanual::apply(
+            &mut synth.clip,
+            &parsed.document,
+            &avatar,
+            &synth.failures,
+        );
         report_failures(input, &parsed.document, &synth, &mut any_failed);
         match (args.format, &args.corpus_out) {
             (Format::Null, _) => {
@@ -110,16 +117,28 @@ pub fn run(args: AnimateArgs) -> anyhow::Result<ExitCode> {
             }
         }
     }
-    Ok(if any_failed { ExitCode::from(1) } else { ExitCode::SUCCESS })
+    Ok(if any_failed {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
 }
 
-fn report_failures(input: &str, doc: &signcast_sigml::Document, synth: &Synthesis, any_failed: &mut bool) {
+fn report_failures(
+    input: &str,
+    doc: &signcast_sigml::Document,
+    synth: &Synthesis,
+    any_failed: &mut bool,
+) {
     for f in &synth.failures {
         let index = doc
             .signs
             .get(f.index)
             .map_or(f.index, |s| s.source.sign_index);
-        eprintln!("{input}: sign {index} ({:?}) skipped: {}", f.gloss, f.message);
+        eprintln!(
+            "{input}: sign {index} ({:?}) skipped: {}",
+            f.gloss, f.message
+        );
         *any_failed = true;
     }
 }

@@ -14,6 +14,7 @@ mod bench_cmd;
 mod render_cmd;
 mod serve;
 mod sigml_cmd;
+mod vmc_cmd;
 
 /// SiGML to signing-avatar animation: inspect avatars, convert SiGML, animate, render, serve.
 #[derive(Debug, Parser)]
@@ -40,6 +41,8 @@ enum Command {
     /// Benchmarks that drive a real server on loopback.
     #[command(subcommand)]
     Bench(bench_cmd::BenchCommand),
+    /// Re-send a stream as VMC protocol OSC (bones and expressions) to a VMC receiver.
+    Vmc(vmc_cmd::VmcArgs),
 }
 
 fn main() -> std::process::ExitCode {
@@ -58,6 +61,7 @@ fn main() -> std::process::ExitCode {
         Command::Render(args) => render_cmd::run(args),
         Command::Serve(args) => serve::run(args),
         Command::Bench(cmd) => bench_cmd::run(cmd),
+        Command::Vmc(args) => vmc_cmd::run(args),
     };
     match result {
         Ok(code) => code,

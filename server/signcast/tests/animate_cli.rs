@@ -52,14 +52,34 @@ const TWO_SIGNS: &str = r#"<sigml>
 
 #[test]
 fn a_bad_frame_rate_is_refused_before_anything_is_loaded() {
-    let out = run(&["--avatar-dir", "/nonexistent", "--avatar", "x", "--fps", "0", "-"], b"");
+    let out = run(
+        &[
+            "--avatar-dir",
+            "/nonexistent",
+            "--avatar",
+            "x",
+            "--fps",
+            "0",
+            "-",
+        ],
+        b"",
+    );
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--fps"));
 }
 
 #[test]
 fn a_missing_avatar_is_an_error_naming_the_folder() {
-    let out = run(&["--avatar-dir", "/nonexistent-avatars", "--avatar", "nobody", "-"], b"<sigml/>");
+    let out = run(
+        &[
+            "--avatar-dir",
+            "/nonexistent-avatars",
+            "--avatar",
+            "nobody",
+            "-",
+        ],
+        b"<sigml/>",
+    );
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("nonexistent-avatars"));
 }
@@ -69,8 +89,16 @@ fn signs_are_animated_and_a_bad_one_is_reported_and_skipped() {
     let Some(r) = reference() else { return };
     let dir = r.join("avatars");
     let dir = dir.to_str().unwrap();
-    let out = run(&["--avatar-dir", dir, "--avatar", "anna", "-"], TWO_SIGNS.as_bytes());
-    assert_eq!(out.status.code(), Some(1), "stderr: {}", String::from_utf8_lossy(&out.stderr));
+    let out = run(
+        &["--avatar-dir", dir, "--avatar", "anna", "-"],
+        TWO_SIGNS.as_bytes(),
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "stderr: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("no-such-shape"), "stderr: {err}");
     let cas: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -93,16 +121,45 @@ fn null_format_and_corpus_mode() {
     let dir = dir.to_str().unwrap();
     let g = r.join("corpus").join("gsigml");
     let inputs = ["about.sigml", "circle.sigml"].map(|f| g.join(f).to_string_lossy().into_owned());
-    let out = run(&["--avatar-dir", dir, "--avatar", "anna", "--format", "null", &inputs[0], &inputs[1]], b"");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = run(
+        &[
+            "--avatar-dir",
+            dir,
+            "--avatar",
+            "anna",
+            "--format",
+            "null",
+            &inputs[0],
+            &inputs[1],
+        ],
+        b"",
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(out.stdout.is_empty());
     let tmp = std::env::temp_dir().join(format!("signcast-animate-cli-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&tmp);
     let out = run(
-        &["--avatar-dir", dir, "--avatar", "anna", "--corpus-out", tmp.to_str().unwrap(), &inputs[0], &inputs[1]],
+        &[
+            "--avatar-dir",
+            dir,
+            "--avatar",
+            "anna",
+            "--corpus-out",
+            tmp.to_str().unwrap(),
+            &inputs[0],
+            &inputs[1],
+        ],
         b"",
     );
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     for name in ["about", "circle"] {
         let text = std::fs::read_to_string(tmp.join(format!("{name}.cas.json"))).unwrap();
         let cas: serde_json::Value = serde_json::from_str(&text).unwrap();

@@ -10,17 +10,19 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use signcast_avatar::Avatar;
-use signcast_synth::{Options, Rig, synthesize_with, zero_morphs};
+use signcast_synth::{Options, Rig, synthesize_with};
 
 /// Process CPU time (user + system) in seconds, from /proc; wall time where unavailable.
 fn cpu_seconds(start: Instant) -> f64 {
-    let ticks = std::fs::read_to_string("/proc/self/stat").ok().and_then(|s| {
-        let rest = s.rsplit_once(')')?.1.to_string();
-        let f: Vec<&str> = rest.split_whitespace().collect();
-        let u: f64 = f.get(11)?.parse().ok()?;
-        let k: f64 = f.get(12)?.parse().ok()?;
-        Some(u + k)
-    });
+    let ticks = std::fs::read_to_string("/proc/self/stat")
+        .ok()
+        .and_then(|s| {
+            let rest = s.rsplit_once(')')?.1.to_string();
+            let f: Vec<&str> = rest.split_whitespace().collect();
+            let u: f64 = f.get(11)?.parse().ok()?;
+            let k: f64 = f.get(12)?.parse().ok()?;
+            Some(u + k)
+        });
     ticks.map_or_else(|| start.elapsed().as_secs_f64(), |t| t / 100.0)
 }
 
@@ -37,7 +39,10 @@ fn main() {
         .map(PathBuf::from);
     let reference = PathBuf::from(reference);
     let avatars = reference.join("avatars");
-    let avatar = match Avatar::load(&avatars.join("anna"), Some(&avatars.join("COMMON").join("config.xml"))) {
+    let avatar = match Avatar::load(
+        &avatars.join("anna"),
+        Some(&avatars.join("COMMON").join("config.xml")),
+    ) {
         Ok(a) => a,
         Err(e) => {
             println!("cannot load anna: {e}");
@@ -51,7 +56,6 @@ fn main() {
             return;
         }
     };
-    let morphs = avatar.cas_morph_ids();
     let corpus = reference.join("corpus").join("gsigml");
     let mut inputs: Vec<(String, Vec<u8>)> = Vec::new();
     if let Ok(rd) = std::fs::read_dir(&corpus) {
@@ -79,7 +83,7 @@ fn main() {
         for (name, input) in &inputs {
             let parsed = signcast_sigml::parse(input);
             let mut s = synthesize_with(&parsed.document, &rig, &options);
-            s.clip.morphs = zero_morphs(&morphs);
+            signcast_synth::nonmanual::apply(&mut s.clip, &parsed.document, &avatar, &s.failures);
             failed += s.failures.len();
             buf.clear();
             if signcast_clip::cas::write(&s.clip, 25.0, &mut buf).is_ok() {
@@ -105,7 +109,10 @@ fn main() {
     );
 
     // (b) synthesis + sampling only.
-    let docs: Vec<_> = inputs.iter().map(|(_, b)| signcast_sigml::parse(b).document).collect();
+    let docs: Vec<_> = inputs
+        .iter()
+        .map(|(_, b)| signcast_sigml::parse(b).document)
+        .collect();
     let passes = 10;
     let t = Instant::now();
     let c0 = cpu_seconds(t);
@@ -113,7 +120,8 @@ fn main() {
     let mut pose = signcast_clip::Pose::default();
     for _ in 0..passes {
         for doc in &docs {
-            let s = synthesize_with(doc, &rig, &options);
+            let mut s = synthesize_with(doc, &rig, &options);
+            signcast_synth::nonmanual::apply(&mut s.clip, doc, &avatar, &s.failures);
             let mut it = s.clip.frames(25.0);
             while it.next_into(&mut pose).is_some() {
                 frames += 1;
@@ -129,7 +137,10 @@ fn main() {
     );
 
     // (c) sampling alone (clips made beforehand).
-    let clips: Vec<_> = docs.iter().map(|d| synthesize_with(d, &rig, &options).clip).collect();
+    let clips: Vec<_> = docs
+        .iter()
+        .map(|d| synthesize_with(d, &rig, &options).clip)
+        .collect();
     let t = Instant::now();
     let c0 = cpu_seconds(t);
     let mut frames = 0usize;
@@ -151,5 +162,6 @@ fn main() {
 }
 
 fn stem(p: &Path) -> String {
-    p.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned())
+    p.file_stem()
+        .map_or_else(String::new, |s| s.to_string_lossy().into_owned())
 }

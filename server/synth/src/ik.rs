@@ -22,7 +22,13 @@ const FAR: f32 = 0.995;
 /// Solves the arm of `hand` so that its wrist joint reaches `wrist_target` (clamped to the
 /// reachable shell) and the hand has world rotation `hand_rot`. `rest` is the world of the
 /// body with the clavicles at rest.
-pub fn solve(sk: &Skeleton, rest: &World, hand: Hand, wrist_target: Vec3, hand_rot: Quat) -> ArmPose {
+pub fn solve(
+    sk: &Skeleton,
+    rest: &World,
+    hand: Hand,
+    wrist_target: Vec3,
+    hand_rot: Quat,
+) -> ArmPose {
     let arm = &sk.arms[hand.index()];
     let shoulder = rest.pos[arm.upper];
     let clavicle_rot = rest.rot[arm.clavicle];

@@ -178,7 +178,11 @@ impl Rig {
     pub fn new(asd: &Asd, config: &Config) -> Result<Rig, SynthError> {
         let hands = handshape::Hands::new(&config.hands, asd, config.wait_gesture())
             .map_err(|e| SynthError::Avatar(format!("hand tables: {e}")))?;
-        Rig::from_parts_with_hands(Skeleton::from_asd(asd)?, &Settings::from_config(config), Some(hands))
+        Rig::from_parts_with_hands(
+            Skeleton::from_asd(asd)?,
+            &Settings::from_config(config),
+            Some(hands),
+        )
     }
 
     /// A rig from a skeleton and settings.
@@ -187,7 +191,11 @@ impl Rig {
     }
 
     /// A rig from a skeleton, settings and the avatar's hands (handshapes from its tables).
-    pub fn from_parts_with_hands(sk: Skeleton, settings: &Settings, hands: Option<handshape::Hands>) -> Result<Rig, SynthError> {
+    pub fn from_parts_with_hands(
+        sk: Skeleton,
+        settings: &Settings,
+        hands: Option<handshape::Hands>,
+    ) -> Result<Rig, SynthError> {
         let rest = sk.world(&sk.bind);
         let space = Space::new(&sk, &rest, &settings.space);
         let shaper = FingerShaper::new(&sk, hands);
@@ -215,7 +223,11 @@ impl Rig {
 /// Synthesizes every sign of `doc` on `avatar` (builds a [`Rig`]; build one yourself with
 /// [`Rig::new`] to synthesize many documents). The clip carries the avatar's CAS morph
 /// channels, all at zero (non-manuals are not synthesized here).
-pub fn synthesize(doc: &Document, avatar: &Avatar, options: &Options) -> Result<Synthesis, SynthError> {
+pub fn synthesize(
+    doc: &Document,
+    avatar: &Avatar,
+    options: &Options,
+) -> Result<Synthesis, SynthError> {
     let rig = Rig::new(&avatar.asd, &avatar.config)?;
     let mut out = synthesize_with(doc, &rig, options);
     nonmanual::apply(&mut out.clip, doc, avatar, &out.failures);

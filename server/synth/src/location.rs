@@ -255,7 +255,11 @@ fn single_body_target(
     let spread = 1.0 + 0.17 * lay;
     let x = -col * sp.horiz * spread;
     // Shouldertop with no side is still over the dominant shoulder.
-    let x = if site == Shouldertop && col == 0.0 { -sp.horiz * spread } else { x };
+    let x = if site == Shouldertop && col == 0.0 {
+        -sp.horiz * spread
+    } else {
+        x
+    };
     Target {
         point: Vec3::new(x, y, z),
         hand_point: HandPoint::Palm,
@@ -266,7 +270,11 @@ fn torso_touch(sk: &Skeleton, rest: &World, site: BodySite, col: f32) -> Option<
     use BodySite::*;
     if site == Shouldertop {
         // On top of the shoulder joint of that side (anna's A-?ST sites are misplaced).
-        let arm = if col < 0.0 { &sk.arms[Hand::Nondominant.index()] } else { &sk.arms[Hand::Dominant.index()] };
+        let arm = if col < 0.0 {
+            &sk.arms[Hand::Nondominant.index()]
+        } else {
+            &sk.arms[Hand::Dominant.index()]
+        };
         return Some(Target {
             point: rest.pos[arm.upper] + Vec3::new(0.0, 0.07, 0.02),
             hand_point: HandPoint::Default,
@@ -306,7 +314,13 @@ fn face_target(
 ) -> Target {
     let stem = face_stem(site);
     let col = column(side);
-    let suffix = if col > 0.0 { "R" } else if col < 0.0 { "L" } else { "C" };
+    let suffix = if col > 0.0 {
+        "R"
+    } else if col < 0.0 {
+        "L"
+    } else {
+        "C"
+    };
     let candidates = [
         format!("{stem}-{suffix}"),
         format!("{stem}-C"),
@@ -316,13 +330,20 @@ fn face_target(
         .iter()
         .find_map(|n| sk.site_world(rest, n))
         .unwrap_or(Vec3::new(0.0, sp.chin_y, sp.chest_z));
-    let ears = (sk.site_world(rest, "S-ear-L"), sk.site_world(rest, "S-ear-R"));
+    let ears = (
+        sk.site_world(rest, "S-ear-L"),
+        sk.site_world(rest, "S-ear-R"),
+    );
     let centre = match ears {
         (Some(a), Some(b)) => (a + b) * 0.5,
         _ => Vec3::new(0.0, p.y, 0.0),
     };
     let normal = (p - centre).normalize_or_zero();
-    let normal = if normal == Vec3::ZERO { Vec3::Z } else { normal };
+    let normal = if normal == Vec3::ZERO {
+        Vec3::Z
+    } else {
+        normal
+    };
     let mut point = p;
     if col.abs() > 1.5 {
         // Beside: further out to that side.
@@ -350,7 +371,11 @@ pub fn hand_sites(loc: &HandLocation) -> Vec<String> {
     let palmar_side = !matches!(loc.side, Some(Side::Dorsal));
     let pd = if palmar_side { "P" } else { "D" };
     let per_digit = |suffix: &str| -> Vec<String> {
-        let ds: Vec<u8> = if digits.is_empty() { vec![2] } else { digits.clone() };
+        let ds: Vec<u8> = if digits.is_empty() {
+            vec![2]
+        } else {
+            digits.clone()
+        };
         ds.iter().map(|d| format!("H-x{d}-{suffix}")).collect()
     };
     match loc.location {
@@ -366,7 +391,14 @@ pub fn hand_sites(loc: &HandLocation) -> Vec<String> {
             HandSite::Handback => vec!["H-xD".into()],
             HandSite::Thumbside => vec!["H-xR".into()],
             HandSite::Pinkyside => vec!["H-xU".into()],
-            HandSite::Wristback => vec![if palmar_side && loc.side.is_some() { "A-xWF" } else { "A-xWB" }.into()],
+            HandSite::Wristback => vec![
+                if palmar_side && loc.side.is_some() {
+                    "A-xWF"
+                } else {
+                    "A-xWB"
+                }
+                .into(),
+            ],
             HandSite::Thumbball => vec!["H-x1-J1-P".into()],
             HandSite::Tip => per_digit("TIP"),
             HandSite::Nail => per_digit("B3-D"),

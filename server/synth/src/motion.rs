@@ -23,15 +23,35 @@ use crate::timing::{Profile, Timing};
 pub enum Path {
     Line,
     /// A bow: the mid point is pushed out by `bulge`.
-    Arc { bulge: Vec3 },
+    Arc {
+        bulge: Vec3,
+    },
     /// Side-to-side `amp` for `cycles` waves (wavy: smooth, zigzag: sharp).
-    Zigzag { amp: Vec3, cycles: f32, wavy: bool },
+    Zigzag {
+        amp: Vec3,
+        cycles: f32,
+        wavy: bool,
+    },
     /// Round `centre` about `axis` by `angle` radians.
-    Circle { centre: Vec3, axis: Vec3, angle: f32 },
+    Circle {
+        centre: Vec3,
+        axis: Vec3,
+        angle: f32,
+    },
     /// The hand rocks about an axis of its own frame.
-    Wrist { axis_local: Vec3, amp1: f32, amp2: f32, cycles: f32 },
+    Wrist {
+        axis_local: Vec3,
+        amp1: f32,
+        amp2: f32,
+        cycles: f32,
+    },
     /// The base joints of some fingers bend to and fro, one after another.
-    Fingers { joints: Vec<(usize, Vec3)>, amp1: f32, amp2: f32, cycles: f32 },
+    Fingers {
+        joints: Vec<(usize, Vec3)>,
+        amp1: f32,
+        amp2: f32,
+        cycles: f32,
+    },
 }
 
 /// One move of a hand between two times.
@@ -83,7 +103,8 @@ impl Item {
                     let p = eval_items(part, t, start);
                     pose.wrist += p.wrist - start.wrist;
                     pose.rot = (p.rot * inv) * pose.rot;
-                    for ((f, pf), sf) in pose.fingers.iter_mut().zip(&p.fingers).zip(&start.fingers) {
+                    for ((f, pf), sf) in pose.fingers.iter_mut().zip(&p.fingers).zip(&start.fingers)
+                    {
                         *f = (*pf * sf.inverse()) * *f;
                     }
                 }
@@ -109,13 +130,19 @@ pub fn eval_items(items: &[Item], t: f32, before: &HandPose) -> HandPose {
 
 /// The pose at the end of a list of items.
 pub fn end_pose(items: &[Item], before: &HandPose) -> HandPose {
-    items.last().map_or_else(|| before.clone(), |it| it.eval(it.end()))
+    items
+        .last()
+        .map_or_else(|| before.clone(), |it| it.eval(it.end()))
 }
 
 impl Stroke {
     pub fn eval(&self, t: f32) -> HandPose {
         let span = self.t1 - self.t0;
-        let u = if span > 1e-6 { ((t - self.t0) / span).clamp(0.0, 1.0) } else { 1.0 };
+        let u = if span > 1e-6 {
+            ((t - self.t0) / span).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
         let s = self.profile.at(u);
         let mut wrist = self.from.wrist.lerp(self.to.wrist, s);
         let mut rot = nlerp(self.from.rot, self.to.rot, s);
@@ -130,11 +157,19 @@ impl Stroke {
                 } else {
                     // Triangle wave through zero at the ends.
                     let f = (phase + 0.25).fract();
-                    if f < 0.5 { 4.0 * f - 1.0 } else { 3.0 - 4.0 * f }
+                    if f < 0.5 {
+                        4.0 * f - 1.0
+                    } else {
+                        3.0 - 4.0 * f
+                    }
                 };
                 wrist += *amp * w;
             }
-            Path::Circle { centre, axis, angle } => {
+            Path::Circle {
+                centre,
+                axis,
+                angle,
+            } => {
                 let r = self.from.wrist - *centre;
                 let q = Quat::from_axis_angle(*axis, angle * s);
                 wrist = *centre + q * r + (self.to.wrist - self.from.wrist) * s;
@@ -146,7 +181,7 @@ impl Stroke {
                 cycles,
             } => {
                 let a = oscillation(u, *amp1, *amp2, *cycles);
-                rot = rot * Quat::from_axis_angle(*axis_local, a);
+                rot *= Quat::from_axis_angle(*axis_local, a);
             }
             Path::Fingers {
                 joints,
@@ -160,12 +195,16 @@ impl Stroke {
                     let lag = k as f32 / n * 0.5 / cycles.max(0.5);
                     let a = oscillation((u - lag).max(0.0), *amp1, *amp2, *cycles);
                     if let Some(f) = fingers.get_mut(*j) {
-                        *f = *f * Quat::from_axis_angle(*axis, a);
+                        *f *= Quat::from_axis_angle(*axis, a);
                     }
                 }
             }
         }
-        HandPose { wrist, rot, fingers }
+        HandPose {
+            wrist,
+            rot,
+            fingers,
+        }
     }
 }
 
@@ -179,7 +218,9 @@ fn nlerp(a: Quat, b: Quat, s: f32) -> Quat {
 fn oscillation(u: f32, amp1: f32, amp2: f32, cycles: f32) -> f32 {
     let phase = TAU * cycles * u;
     let s = phase.sin();
-    let env = (u * cycles * 4.0).min((1.0 - u) * cycles * 4.0).clamp(0.0, 1.0);
+    let env = (u * cycles * 4.0)
+        .min((1.0 - u) * cycles * 4.0)
+        .clamp(0.0, 1.0);
     env * if s >= 0.0 { amp1 * s } else { -amp2 * s }
 }
 
@@ -225,6 +266,9 @@ pub struct Planner<'a> {
     pub mirror: bool,
     /// The non-dominant hand's own split configuration is literal.
     pub literal_split: bool,
+    /// The other hand's timeline, planned first (the dominant hand aims at its sites when a
+    /// target is a hand constellation).
+    pub partner: Option<&'a [Item]>,
 }
 
 /// The state of a hand while its motions are planned.
@@ -237,7 +281,11 @@ pub struct State {
 impl Planner<'_> {
     fn dir(&self, code: &str) -> Vec3 {
         let v = orientation::direction(code).unwrap_or(Vec3::Z);
-        if self.mirror { orientation::mirror(v) } else { v }
+        if self.mirror {
+            orientation::mirror(v)
+        } else {
+            v
+        }
     }
 
     fn straight_size(&self, size: Option<Size>) -> f32 {
@@ -263,13 +311,18 @@ impl Planner<'_> {
                     t.move_time()
                 }
             }
-            MotionKind::Circular(c) => t.circle_time(c.size) * (1.0 + f32::from(c.clockplus as u8) + f32::from(c.second_clockplus as u8)),
+            MotionKind::Circular(c) => {
+                t.circle_time(c.size)
+                    * (1.0 + f32::from(c.clockplus as u8) + f32::from(c.second_clockplus as u8))
+            }
             MotionKind::Wrist { motion, .. } => {
                 let (_, _, cycles, per) = wrist_table(*motion);
                 cycles * per * t.std_move
             }
             MotionKind::Fingerplay { .. } => 2.0 * t.std_move,
-            MotionKind::ChangePosture { .. } | MotionKind::NoMotion | MotionKind::Cross(_) => t.move_time(),
+            MotionKind::ChangePosture { .. } | MotionKind::NoMotion | MotionKind::Cross(_) => {
+                t.move_time()
+            }
             MotionKind::Nonmanual { .. } => 0.0,
             MotionKind::Par(ms) => ms.iter().map(|m| self.duration(m)).fold(0.0, f32::max),
             MotionKind::Seq(ms) => ms.iter().map(|m| self.duration(m)).sum(),
@@ -279,7 +332,11 @@ impl Planner<'_> {
             } => self.duration(dominant).max(self.duration(nondominant)),
             MotionKind::Repeat { motion, repetition } => {
                 let d = self.duration(motion);
-                let ret = if returns_to_start(motion) { 0.0 } else { t.lax_return * d };
+                let ret = if returns_to_start(motion) {
+                    0.0
+                } else {
+                    t.lax_return * d
+                };
                 repeat_program(repetition.repetition, repetition.second_repetition)
                     .iter()
                     .map(|s| match s {
@@ -306,7 +363,11 @@ impl Planner<'_> {
             MotionKind::Directed(d) => {
                 let to = self.directed_end(d, &st.pose);
                 let path = self.directed_path(d, &st.pose, &to);
-                let profile = if d.zigzag.style.is_some() { Profile::Linear } else { Profile::Targetted };
+                let profile = if d.zigzag.style.is_some() {
+                    Profile::Linear
+                } else {
+                    Profile::Targetted
+                };
                 self.push(out, st, t0, t1, to, path, profile);
             }
             MotionKind::Circular(c) => {
@@ -342,7 +403,10 @@ impl Planner<'_> {
                 let to = st.pose.clone();
                 self.push(out, st, t0, t1, to, path, Profile::Linear);
             }
-            MotionKind::ChangePosture { .. } | MotionKind::NoMotion | MotionKind::Cross(_) | MotionKind::Nonmanual { .. } => {
+            MotionKind::ChangePosture { .. }
+            | MotionKind::NoMotion
+            | MotionKind::Cross(_)
+            | MotionKind::Nonmanual { .. } => {
                 let to = st.pose.clone();
                 self.push(out, st, t0, t1, to, Path::Line, Profile::Targetted);
             }
@@ -382,7 +446,11 @@ impl Planner<'_> {
                 dominant,
                 nondominant,
             } => {
-                let mine = if self.hand == Hand::Dominant { dominant } else { nondominant };
+                let mine = if self.hand == Hand::Dominant {
+                    dominant
+                } else {
+                    nondominant
+                };
                 let inner = Planner {
                     mirror: self.mirror && self.hand == Hand::Nondominant && !self.literal_split,
                     ..self.clone_ref()
@@ -440,7 +508,10 @@ impl Planner<'_> {
                 if changed {
                     cfg = tmp;
                 }
-                let mirror_cfg = self.mirror && !(self.literal_split && self.hand == Hand::Nondominant && posture::has_split(hand_configs));
+                let mirror_cfg = self.mirror
+                    && !(self.literal_split
+                        && self.hand == Hand::Nondominant
+                        && posture::has_split(hand_configs));
                 let rot = posture::hand_rotation(self.sk, self.hand, &cfg, mirror_cfg);
                 let fingers = posture::finger_rotations(self.shaper, self.hand, &cfg);
                 // Inner motion first, from the current pose.
@@ -454,18 +525,47 @@ impl Planner<'_> {
                 let inner_end = sub.pose.clone();
                 // Where the posture change puts the wrist: the palm centre stays put unless a
                 // location says otherwise.
-                let target_wrist = match location.as_ref().and_then(|l| self.target_of(l)) {
-                    Some(target) => self.wrist_for(&target, rot, &fingers, &cfg),
-                    None => {
-                        // Halfway between keeping the wrist and keeping the palm centre.
-                        let palm_before = self.palm_world(&inner_end);
-                        let mut p = inner_end.clone();
-                        p.rot = rot;
-                        p.fingers = fingers.clone();
-                        let keep_palm = palm_before - (self.palm_world(&p) - p.wrist);
-                        inner_end.wrist.lerp(keep_palm, POSTURE_PIVOT)
+                let meet = match (location, self.partner) {
+                    (Some(Location::Constellation(c)), Some(partner))
+                        if self.hand == Hand::Dominant =>
+                    {
+                        c.sites.as_ref().map(|(a, b)| {
+                            // As for a sign's first constellation: the first site is on the
+                            // other hand.
+                            let other = eval_items(partner, t1, &st.pose);
+                            let names =
+                                location::for_hand(&location::hand_sites(a), Hand::Nondominant);
+                            let gap = if c.contact
+                                == Some(signcast_sigml::document::HandContact::Close)
+                            {
+                                0.04
+                            } else {
+                                0.0
+                            };
+                            let point =
+                                hand_point_world(self.sk, Hand::Nondominant, &other, &names)
+                                    + Vec3::new(-gap, 0.0, 0.0);
+                            Target {
+                                point,
+                                hand_point: HandPoint::Sites(location::hand_sites(b)),
+                            }
+                        })
                     }
+                    _ => None,
                 };
+                let target_wrist =
+                    match meet.or_else(|| location.as_ref().and_then(|l| self.target_of(l))) {
+                        Some(target) => self.wrist_for(&target, rot, &fingers, &cfg),
+                        None => {
+                            // Halfway between keeping the wrist and keeping the palm centre.
+                            let palm_before = self.palm_world(&inner_end);
+                            let mut p = inner_end.clone();
+                            p.rot = rot;
+                            p.fingers = fingers.clone();
+                            let keep_palm = palm_before - (self.palm_world(&p) - p.wrist);
+                            inner_end.wrist.lerp(keep_palm, POSTURE_PIVOT)
+                        }
+                    };
                 let fix = HandPose {
                     wrist: start.wrist + (target_wrist - inner_end.wrist),
                     rot: rot * inner_end.rot.inverse() * start.rot,
@@ -476,13 +576,19 @@ impl Planner<'_> {
                         .map(|((f, e), s)| (*f * e.inverse() * *s).normalize())
                         .collect(),
                 };
+                let fix_dist = (fix.wrist - start.wrist).length();
                 let fix_stroke = Item::Stroke(Stroke {
                     t0,
                     t1: t1.max(t0 + 1e-3),
                     from: start.clone(),
                     to: fix,
                     path: Path::Line,
-                    profile: Profile::Targetted,
+                    profile: Profile::Targetted.limited(
+                        fix_dist,
+                        (t1 - t0).max(1e-3),
+                        crate::timing::STEP_FPS,
+                        crate::timing::MAX_STEP,
+                    ),
                 });
                 let item = Item::Par {
                     t0,
@@ -509,15 +615,32 @@ impl Planner<'_> {
             hand: self.hand,
             mirror: self.mirror,
             literal_split: self.literal_split,
+            partner: self.partner,
         }
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn push(&self, out: &mut Vec<Item>, st: &mut State, t0: f32, t1: f32, to: HandPose, path: Path, profile: Profile) {
+    fn push(
+        &self,
+        out: &mut Vec<Item>,
+        st: &mut State,
+        t0: f32,
+        t1: f32,
+        to: HandPose,
+        path: Path,
+        profile: Profile,
+    ) {
         if t1 <= t0 + 1e-5 {
             st.pose = to;
             return;
         }
+        let dist = (to.wrist - st.pose.wrist).length();
+        let profile = profile.limited(
+            dist,
+            t1 - t0,
+            crate::timing::STEP_FPS,
+            crate::timing::MAX_STEP,
+        );
         let s = Stroke {
             t0,
             t1,
@@ -552,7 +675,14 @@ impl Planner<'_> {
                 Some(Size::Big) => 2.0,
                 None => 1.0,
             };
-            let side = perpendicular(along, if along.y.abs() > 0.7 { Vec3::X } else { Vec3::Y });
+            let side = perpendicular(
+                along,
+                if along.y.abs() > 0.7 {
+                    Vec3::X
+                } else {
+                    Vec3::Y
+                },
+            );
             return Path::Zigzag {
                 amp: side * (self.geometry.zigzag_ratio * len * 0.5 * k),
                 cycles: 3.0,
@@ -562,14 +692,20 @@ impl Planner<'_> {
         if let Some(curve) = d.curve {
             let angle = match d.curve_size {
                 Some(Size::Small) => 1.5,
-                Some(Size::Big) => 3.14,
+                Some(Size::Big) => PI,
                 None => 2.8,
             };
             let code = palm_code(curve);
-            let code = if self.mirror { orientation::mirror(code) } else { code };
+            let code = if self.mirror {
+                orientation::mirror(code)
+            } else {
+                code
+            };
             let bend = perpendicular(along, orientation::compass(along) * code);
             let sagitta = len * 0.5 * (angle / 4.0_f32).tan();
-            return Path::Arc { bulge: bend * sagitta };
+            return Path::Arc {
+                bulge: bend * sagitta,
+            };
         }
         Path::Line
     }
@@ -580,7 +716,8 @@ impl Planner<'_> {
             axis = (axis + self.dir(second.code())).normalize_or_zero();
         }
         // Animgen's circle radii are 5 % above the straight move size.
-        let radius = 1.05 * self.space.move_size
+        let radius = 1.05
+            * self.space.move_size
             * match c.size {
                 Some(Size::Small) => self.geometry.circle_small,
                 Some(Size::Big) => self.geometry.circle_big,
@@ -593,12 +730,20 @@ impl Planner<'_> {
         let start_dir = match c.start {
             Some(code) => {
                 let v = palm_code(code);
-                let v = if self.mirror { orientation::mirror(v) } else { v };
+                let v = if self.mirror {
+                    orientation::mirror(v)
+                } else {
+                    v
+                };
                 perpendicular(axis, orientation::compass(axis) * v)
             }
             None => {
                 let toward = if self.mirror { Vec3::NEG_X } else { Vec3::X };
-                if axis.x.abs() > 0.9 { perpendicular(axis, Vec3::NEG_Z) } else { perpendicular(axis, toward) }
+                if axis.x.abs() > 0.9 {
+                    perpendicular(axis, Vec3::NEG_Z)
+                } else {
+                    perpendicular(axis, toward)
+                }
             }
         };
         let turns = 1.0 + f32::from(c.clockplus as u8) + f32::from(c.second_clockplus as u8);
@@ -653,7 +798,11 @@ impl Planner<'_> {
                 dominant,
                 nondominant,
             } => {
-                let mine = if self.hand == Hand::Dominant { dominant } else { nondominant };
+                let mine = if self.hand == Hand::Dominant {
+                    dominant
+                } else {
+                    nondominant
+                };
                 match mine {
                     SimpleLocation::BodyArm(b) => Some(b.clone()),
                     _ => None,
@@ -663,14 +812,22 @@ impl Planner<'_> {
             _ => None,
         }?;
         let mut t = location::body_target(self.sk, self.rest, self.space, &body);
-        if self.mirror || (self.hand == Hand::Nondominant && matches!(loc, Location::Constellation(_))) {
+        if self.mirror
+            || (self.hand == Hand::Nondominant && matches!(loc, Location::Constellation(_)))
+        {
             t.point.x = -t.point.x;
         }
         Some(t)
     }
 
     /// The wrist position that puts the target's hand point on its point.
-    pub fn wrist_for(&self, target: &Target, rot: Quat, fingers: &[Quat], cfg: &HandConfig) -> Vec3 {
+    pub fn wrist_for(
+        &self,
+        target: &Target,
+        rot: Quat,
+        fingers: &[Quat],
+        cfg: &HandConfig,
+    ) -> Vec3 {
         target.point - rot * self.hand_point_local(&target.hand_point, fingers, cfg)
     }
 
@@ -700,8 +857,31 @@ impl Planner<'_> {
     }
 
     fn palm_world(&self, pose: &HandPose) -> Vec3 {
-        pose.wrist + pose.rot * self.hand_point_local(&HandPoint::Palm, &pose.fingers, &HandConfig::default())
+        pose.wrist
+            + pose.rot
+                * self.hand_point_local(&HandPoint::Palm, &pose.fingers, &HandConfig::default())
     }
+}
+
+/// World position of named sites (side letter filled in) of `hand` in `pose`, averaged.
+pub fn hand_point_world(sk: &Skeleton, hand: Hand, pose: &HandPose, names: &[String]) -> Vec3 {
+    let arm = &sk.arms[hand.index()];
+    let mut local = sk.bind.clone();
+    for (&j, &q) in arm.fingers.iter().zip(&pose.fingers) {
+        if let Some(slot) = local.get_mut(j) {
+            *slot = q;
+        }
+    }
+    let pts: Vec<Vec3> = names
+        .iter()
+        .filter_map(|n| sk.site_in_frame(&local, arm.wrist, n))
+        .collect();
+    let p = if pts.is_empty() {
+        Vec3::ZERO
+    } else {
+        pts.iter().copied().sum::<Vec3>() / pts.len() as f32
+    };
+    pose.wrist + pose.rot * p
 }
 
 /// The handshape's own contact point: the index tip for pointing shapes, between thumb and
@@ -725,7 +905,9 @@ fn wrist_table(m: WristMotionKind) -> (f32, f32, f32, f32) {
         WristMotionKind::Nodding => (0.5, -0.3, 2.0, 1.15),
         WristMotionKind::Swinging => (0.3, -0.2, 2.0, 1.15),
         WristMotionKind::Twisting => (0.4, -0.4, 3.0, 0.9),
-        WristMotionKind::StirClockwise | WristMotionKind::StirCounterClockwise => (0.3, 0.0, 1.0, 1.6),
+        WristMotionKind::StirClockwise | WristMotionKind::StirCounterClockwise => {
+            (0.3, 0.0, 1.0, 1.6)
+        }
     }
 }
 

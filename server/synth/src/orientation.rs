@@ -54,11 +54,19 @@ pub fn palm_direction(finger: Vec3, palm_code_vec: Vec3) -> Vec3 {
     let p = compass(finger) * palm_code_vec;
     let f = finger.normalize_or_zero();
     let p = (p - f * p.dot(f)).normalize_or_zero();
-    if p == Vec3::ZERO { any_orthogonal(f) } else { p }
+    if p == Vec3::ZERO {
+        any_orthogonal(f)
+    } else {
+        p
+    }
 }
 
 fn any_orthogonal(f: Vec3) -> Vec3 {
-    let t = if f.y.abs() < 0.9 { Vec3::NEG_Y } else { Vec3::NEG_Z };
+    let t = if f.y.abs() < 0.9 {
+        Vec3::NEG_Y
+    } else {
+        Vec3::NEG_Z
+    };
     (t - f * t.dot(f)).normalize_or_zero()
 }
 
@@ -68,10 +76,18 @@ pub fn hand_rotation(finger: Vec3, palm: Vec3, palm_local: Vec3) -> Quat {
     let f = finger.normalize_or_zero();
     let f = if f == Vec3::ZERO { Vec3::Z } else { f };
     let p = palm - f * palm.dot(f);
-    let p = if p.length() < 1e-5 { any_orthogonal(f) } else { p.normalize() };
+    let p = if p.length() < 1e-5 {
+        any_orthogonal(f)
+    } else {
+        p.normalize()
+    };
     let world = Mat3::from_cols(f, p, f.cross(p));
     let pl = palm_local - Vec3::X * palm_local.x;
-    let pl = if pl.length() < 1e-5 { Vec3::NEG_Y } else { pl.normalize() };
+    let pl = if pl.length() < 1e-5 {
+        Vec3::NEG_Y
+    } else {
+        pl.normalize()
+    };
     let local = Mat3::from_cols(Vec3::X, pl, Vec3::X.cross(pl));
     Quat::from_mat3(&(world * local.transpose())).normalize()
 }
@@ -110,7 +126,11 @@ mod tests {
     #[test]
     fn hand_rotation_points_bone_axis_and_palm() {
         let palm_local = Vec3::new(0.0, -0.6, 0.8);
-        for (f, p) in [(Vec3::Y, Vec3::X), (Vec3::NEG_Z, Vec3::Y), (Vec3::new(1.0, 1.0, 0.0).normalize(), Vec3::Z)] {
+        for (f, p) in [
+            (Vec3::Y, Vec3::X),
+            (Vec3::NEG_Z, Vec3::Y),
+            (Vec3::new(1.0, 1.0, 0.0).normalize(), Vec3::Z),
+        ] {
             let q = hand_rotation(f, p, palm_local);
             assert!(close(q * Vec3::X, f));
             assert!(close(q * palm_local.normalize(), p));

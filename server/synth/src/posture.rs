@@ -33,13 +33,37 @@ pub fn merge(base: &mut HandConfig, new: &HandConfig) {
         );
         *base = new.clone();
         base.extfidir = new.extfidir.or(keep.0);
-        base.second_extfidir = if new.extfidir.is_some() { new.second_extfidir } else { keep.1 };
-        base.abs_extfidir = if new.extfidir.is_some() { new.abs_extfidir } else { keep.2 };
-        base.rel_extfidir = if new.extfidir.is_some() { new.rel_extfidir } else { keep.3 };
+        base.second_extfidir = if new.extfidir.is_some() {
+            new.second_extfidir
+        } else {
+            keep.1
+        };
+        base.abs_extfidir = if new.extfidir.is_some() {
+            new.abs_extfidir
+        } else {
+            keep.2
+        };
+        base.rel_extfidir = if new.extfidir.is_some() {
+            new.rel_extfidir
+        } else {
+            keep.3
+        };
         base.palmor = new.palmor.or(keep.4);
-        base.second_palmor = if new.palmor.is_some() { new.second_palmor } else { keep.5 };
-        base.abs_palmor = if new.palmor.is_some() { new.abs_palmor } else { keep.6 };
-        base.rel_palmor = if new.palmor.is_some() { new.rel_palmor } else { keep.7 };
+        base.second_palmor = if new.palmor.is_some() {
+            new.second_palmor
+        } else {
+            keep.5
+        };
+        base.abs_palmor = if new.palmor.is_some() {
+            new.abs_palmor
+        } else {
+            keep.6
+        };
+        base.rel_palmor = if new.palmor.is_some() {
+            new.rel_palmor
+        } else {
+            keep.7
+        };
         return;
     }
     if new.extfidir.is_some() {
@@ -82,7 +106,11 @@ pub fn apply_items(base: &mut HandConfig, items: &[HandConfigItem], hand: Hand) 
                 dominant,
                 nondominant,
             } => {
-                let c = if hand == Hand::Dominant { dominant } else { nondominant };
+                let c = if hand == Hand::Dominant {
+                    dominant
+                } else {
+                    nondominant
+                };
                 if *c != HandConfig::default() {
                     merge(base, c);
                     any = true;
@@ -104,10 +132,16 @@ pub fn has_split(items: &[HandConfigItem]) -> bool {
 /// The world rotation of a hand for a configuration. `mirror` mirrors the written directions
 /// left/right (the non-dominant hand of a symmetric sign).
 pub fn hand_rotation(sk: &Skeleton, hand: Hand, cfg: &HandConfig, mirror: bool) -> Quat {
-    let finger = dir_of(cfg.extfidir.map(|d| d.code()), cfg.second_extfidir.map(|d| d.code()))
-        .unwrap_or(Vec3::Z);
-    let palm_code = dir_of(cfg.palmor.map(|d| d.code()), cfg.second_palmor.map(|d| d.code()))
-        .unwrap_or(Vec3::NEG_Y);
+    let finger = dir_of(
+        cfg.extfidir.map(|d| d.code()),
+        cfg.second_extfidir.map(|d| d.code()),
+    )
+    .unwrap_or(Vec3::Z);
+    let palm_code = dir_of(
+        cfg.palmor.map(|d| d.code()),
+        cfg.second_palmor.map(|d| d.code()),
+    )
+    .unwrap_or(Vec3::NEG_Y);
     let mut palm = orientation::palm_direction(finger, palm_code);
     let mut finger = finger;
     if mirror {

@@ -6,7 +6,7 @@ use glam::{Quat, Vec3};
 use signcast_clip::{BoneTrack, Clip, Curve, SignSpan};
 use signcast_sigml::document::{
     BodyContact, BodyLocation, BodySite, HandConfig, HandConfigItem, HandContact, Handshape,
-    Location, Manual, Side, SimpleLocation, Sign,
+    Location, Manual, Side, Sign, SimpleLocation,
 };
 
 use crate::location::{self, HandPoint, Target};
@@ -32,13 +32,17 @@ struct SignPlan {
     end: f32,
 }
 
-/// Appends `sign` to the timeline, starting from the hands' current poses.
+/// A planned sign: the dominant and the other hand's items, the hands' poses at its end, and
+/// its end time.
+pub type PlannedSign = (Vec<Item>, Vec<Item>, [HandPose; 2], f32);
+
+/// Plans `sign` from `start`, starting from the hands' current poses.
 pub fn plan_sign(
     rig: &Rig,
     sign: &Sign,
     start: f32,
     poses: &[HandPose; 2],
-) -> Result<(Vec<Item>, Vec<Item>, [HandPose; 2], f32), SynthError> {
+) -> Result<PlannedSign, SynthError> {
     let Some(manual) = sign.manual.as_ref() else {
         // Non-manual only: the hands hold still for one standard move.
         let end = start + rig.timing.move_time();
@@ -67,12 +71,19 @@ pub fn plan_sign(
 
 fn split_orients(items: &[HandConfigItem]) -> bool {
     items.iter().any(|i| match i {
-        HandConfigItem::Split { nondominant, .. } => nondominant.extfidir.is_some() || nondominant.palmor.is_some(),
+        HandConfigItem::Split { nondominant, .. } => {
+            nondominant.extfidir.is_some() || nondominant.palmor.is_some()
+        }
         HandConfigItem::Both(_) => false,
     })
 }
 
-fn plan_manual(rig: &Rig, m: &Manual, start: f32, prev: &[HandPose; 2]) -> Result<SignPlan, SynthError> {
+fn plan_manual(
+    rig: &Rig,
+    m: &Manual,
+    start: f32,
+    prev: &[HandPose; 2],
+) -> Result<SignPlan, SynthError> {
     let both = m.hands.both_hands;
     let has_split_cfg = posture::has_split(&m.hand_configs);
     let two_handed_loc = matches!(
@@ -106,19 +117,17 @@ fn plan_manual(rig: &Rig, m: &Manual, start: f32, prev: &[HandPose; 2]) -> Resul
         posture::finger_rotations(&rig.shaper, Hand::Dominant, &cfg[0]),
         posture::finger_rotations(&rig.shaper, Hand::Nondominant, &cfg[1]),
     ];
-    let planner = |hand: Hand| Planner {
-        sk: &rig.sk,
-        rest: &rig.rest,
-        space: &rig.space,
-        timing: &rig.timing,
-        geometry: &rig.geometry,
-        shaper: &rig.shaper,
-        hand,
-        mirror: mirror[hand.index()],
-        literal_split: literal[hand.index()],
+    let planner = |hand: Hand, partner| {
+        make_planner(
+            rig,
+            hand,
+            mirror[hand.index()],
+            literal[hand.index()],
+            partner,
+        )
     };
-    let pd = planner(Hand::Dominant);
-    let pn = planner(Hand::Nondominant);
+    let pd = planner(Hand::Dominant, None);
+    let pn = planner(Hand::Nondominant, None);
 
     // Initial wrist positions.
     let neutral = BodyLocation {
@@ -197,14 +206,27 @@ fn plan_manual(rig: &Rig, m: &Manual, start: f32, prev: &[HandPose; 2]) -> Resul
         Some(Location::Hand(hl)) => {
             // The passive hand in front of the chest, the active hand on its site.
             let tn = body_point(&neutral, Hand::Nondominant, true);
-            init[1] = pose_at(&pn, &Target { point: tn.point, hand_point: HandPoint::Palm }, 1);
+            init[1] = pose_at(
+                &pn,
+                &Target {
+                    point: tn.point,
+                    hand_point: HandPoint::Palm,
+                },
+                1,
+            );
             let site_names = location::for_hand(&location::hand_sites(hl), Hand::Nondominant);
             let p = hand_site_world(&pn, &init[1], &site_names, &cfg[1]);
-            let hp = hl
-                .hand_site
-                .as_ref()
-                .map_or(HandPoint::Default, |h| HandPoint::Sites(location::hand_sites(h)));
-            init[0] = pose_at(&pd, &Target { point: p, hand_point: hp }, 0);
+            let hp = hl.hand_site.as_ref().map_or(HandPoint::Default, |h| {
+                HandPoint::Sites(location::hand_sites(h))
+            });
+            init[0] = pose_at(
+                &pd,
+                &Target {
+                    point: p,
+                    hand_point: hp,
+                },
+                0,
+            );
         }
         Some(Location::Constellation(c)) => {
             let mut base = c.location.clone().unwrap_or(neutral.clone());
@@ -226,42 +248,115 @@ fn plan_manual(rig: &Rig, m: &Manual, start: f32, prev: &[HandPose; 2]) -> Resul
             };
             let symmetric = both && !has_split_cfg;
             if symmetric {
-                let d_local = pd.hand_point_local(&HandPoint::Sites(dsite.clone()), &fingers[0], &cfg[0]);
-                let n_local = pn.hand_point_local(&HandPoint::Sites(nsite.clone()), &fingers[1], &cfg[1]);
+                let d_local =
+                    pd.hand_point_local(&HandPoint::Sites(dsite.clone()), &fingers[0], &cfg[0]);
+                let n_local =
+                    pn.hand_point_local(&HandPoint::Sites(nsite.clone()), &fingers[1], &cfg[1]);
                 let dp = centre + Vec3::new(-gap * 0.5, 0.0, 0.0);
                 let np = centre + Vec3::new(gap * 0.5, 0.0, 0.0);
-                init[0] = HandPose { wrist: dp - rot[0] * d_local, rot: rot[0], fingers: fingers[0].clone() };
-                init[1] = HandPose { wrist: np - rot[1] * n_local, rot: rot[1], fingers: fingers[1].clone() };
+                init[0] = HandPose {
+                    wrist: dp - rot[0] * d_local,
+                    rot: rot[0],
+                    fingers: fingers[0].clone(),
+                };
+                init[1] = HandPose {
+                    wrist: np - rot[1] * n_local,
+                    rot: rot[1],
+                    fingers: fingers[1].clone(),
+                };
             } else {
-                init[1] = pose_at(&pn, &Target { point: centre, hand_point: HandPoint::Palm }, 1);
+                init[1] = pose_at(
+                    &pn,
+                    &Target {
+                        point: centre,
+                        hand_point: HandPoint::Palm,
+                    },
+                    1,
+                );
                 let nnames = location::for_hand(&nsite, Hand::Nondominant);
-                let p = hand_site_world(&pn, &init[1], &nnames, &cfg[1]) + Vec3::new(-gap, 0.0, 0.0);
-                init[0] = pose_at(&pd, &Target { point: p, hand_point: HandPoint::Sites(dsite) }, 0);
+                let p =
+                    hand_site_world(&pn, &init[1], &nnames, &cfg[1]) + Vec3::new(-gap, 0.0, 0.0);
+                init[0] = pose_at(
+                    &pd,
+                    &Target {
+                        point: p,
+                        hand_point: HandPoint::Sites(dsite),
+                    },
+                    0,
+                );
             }
         }
     }
 
     // Transition into the initial posture, then the motions.
     let has_motion = !m.motions.is_empty();
-    let trans = if has_motion { rig.timing.transition() } else { rig.timing.move_time() };
+    let trans_profile = if has_motion {
+        Profile::Lax
+    } else {
+        Profile::Targetted
+    };
+    let far = (0..2)
+        .map(|h| {
+            let to = if h == 1 && !nd_active {
+                &rig.wait[1]
+            } else {
+                &init[h]
+            };
+            (to.wrist - prev[h].wrist).length()
+        })
+        .fold(0.0_f32, f32::max);
+    // A long way is given more time rather than a jump (Animgen jumps; we must not).
+    let natural = if has_motion {
+        rig.timing.transition()
+    } else {
+        rig.timing.move_time()
+    };
+    let trans = natural.max(crate::timing::min_duration(far, Profile::Linear));
     let t_motion = start + trans;
     let mut items: [Vec<Item>; 2] = [Vec::new(), Vec::new()];
     let mut states: [State; 2] = [
-        State { pose: init[0].clone(), cfg: cfg[0].clone() },
-        State { pose: init[1].clone(), cfg: cfg[1].clone() },
+        State {
+            pose: init[0].clone(),
+            cfg: cfg[0].clone(),
+        },
+        State {
+            pose: init[1].clone(),
+            cfg: cfg[1].clone(),
+        },
     ];
     let mut ends = [t_motion, t_motion];
-    for (h, p) in [(0usize, &pd), (1usize, &pn)] {
-        let target = if h == 1 && !nd_active { rig.wait[1].clone() } else { init[h].clone() };
+    // The non-dominant hand first: the dominant hand may aim at it.
+    for h in [1usize, 0] {
+        let partner_items = if h == 0 {
+            Some(std::mem::take(&mut items[1]))
+        } else {
+            None
+        };
+        let hand = if h == 0 {
+            Hand::Dominant
+        } else {
+            Hand::Nondominant
+        };
+        let p = make_planner(rig, hand, mirror[h], literal[h], partner_items.as_deref());
+        let target = if h == 1 && !nd_active {
+            rig.wait[1].clone()
+        } else {
+            init[h].clone()
+        };
         states[h].pose = target.clone();
         items[h].push(Item::Stroke(Stroke {
             t0: start,
             t1: t_motion,
             from: prev[h].clone(),
-            to: target,
+            to: target.clone(),
             path: Path::Line,
             // A sign that is only a posture moves there as a targetted move.
-            profile: if has_motion { Profile::Lax } else { Profile::Targetted },
+            profile: trans_profile.limited(
+                (target.wrist - prev[h].wrist).length(),
+                trans,
+                crate::timing::STEP_FPS,
+                crate::timing::MAX_STEP,
+            ),
         }));
         if h == 1 && !nd_active {
             continue;
@@ -271,6 +366,9 @@ fn plan_manual(rig: &Rig, m: &Manual, start: f32, prev: &[HandPose; 2]) -> Resul
             p.plan(mo, &mut states[h], &mut t, &mut items[h]);
         }
         ends[h] = t;
+        if let Some(back) = partner_items {
+            items[1] = back;
+        }
     }
     let mut end = ends[0].max(ends[1]);
     if !nd_active {
@@ -291,7 +389,10 @@ fn plan_manual(rig: &Rig, m: &Manual, start: f32, prev: &[HandPose; 2]) -> Resul
             }));
         }
     }
-    let end_pose = [motion::end_pose(&items[0], &prev[0]), motion::end_pose(&items[1], &prev[1])];
+    let end_pose = [
+        motion::end_pose(&items[0], &prev[0]),
+        motion::end_pose(&items[1], &prev[1]),
+    ];
     Ok(SignPlan {
         items,
         end_pose,
@@ -300,12 +401,35 @@ fn plan_manual(rig: &Rig, m: &Manual, start: f32, prev: &[HandPose; 2]) -> Resul
     })
 }
 
+fn make_planner<'a>(
+    rig: &'a Rig,
+    hand: Hand,
+    mirror: bool,
+    literal_split: bool,
+    partner: Option<&'a [Item]>,
+) -> Planner<'a> {
+    Planner {
+        sk: &rig.sk,
+        rest: &rig.rest,
+        space: &rig.space,
+        timing: &rig.timing,
+        geometry: &rig.geometry,
+        shaper: &rig.shaper,
+        hand,
+        mirror,
+        literal_split,
+        partner,
+    }
+}
+
 fn motions_split(ms: &[signcast_sigml::document::Motion]) -> bool {
     use signcast_sigml::document::MotionKind as K;
     ms.iter().any(|m| match &m.kind {
         K::Split { .. } => true,
         K::Par(v) | K::Seq(v) => motions_split(v),
-        K::Repeat { motion, .. } | K::Target { motion, .. } => motions_split(std::slice::from_ref(motion)),
+        K::Repeat { motion, .. } | K::Target { motion, .. } => {
+            motions_split(std::slice::from_ref(motion))
+        }
         _ => false,
     })
 }
@@ -318,7 +442,10 @@ fn hand_site_world(p: &Planner<'_>, pose: &HandPose, names: &[String], cfg: &Han
 
 /// The rest posture from config's `<waitgesture>`: its hand configuration and location read
 /// leniently (it uses finer directions than SiGML allows, e.g. `extfidir="ddool"`).
-pub fn wait_posture(rig_parts: &crate::RigParts<'_>, wait: Option<&signcast_avatar::xml::Element>) -> [HandPose; 2] {
+pub fn wait_posture(
+    rig_parts: &crate::RigParts<'_>,
+    wait: Option<&signcast_avatar::xml::Element>,
+) -> [HandPose; 2] {
     let sk = rig_parts.sk;
     let mut handshape: Option<Handshape> = None;
     let mut ext = "ddool".to_string();
@@ -389,11 +516,28 @@ pub fn wait_posture(rig_parts: &crate::RigParts<'_>, wait: Option<&signcast_avat
             hand,
             mirror: false,
             literal_split: true,
+            partner: None,
         };
-        let wrist = planner.wrist_for(&Target { point, hand_point: HandPoint::Palm }, rot, &fingers, &cfg);
-        out.push(HandPose { wrist, rot, fingers });
+        let wrist = planner.wrist_for(
+            &Target {
+                point,
+                hand_point: HandPoint::Palm,
+            },
+            rot,
+            &fingers,
+            &cfg,
+        );
+        out.push(HandPose {
+            wrist,
+            rot,
+            fingers,
+        });
     }
-    let second = out.pop().unwrap_or_else(|| HandPose { wrist: Vec3::ZERO, rot: Quat::IDENTITY, fingers: Vec::new() });
+    let second = out.pop().unwrap_or_else(|| HandPose {
+        wrist: Vec3::ZERO,
+        rot: Quat::IDENTITY,
+        fingers: Vec::new(),
+    });
     let first = out.pop().unwrap_or_else(|| second.clone());
     [first, second]
 }
@@ -401,12 +545,18 @@ pub fn wait_posture(rig_parts: &crate::RigParts<'_>, wait: Option<&signcast_avat
 /// Samples both hands' timelines through IK into a clip of every skeleton bone, keyed at
 /// `key_rate` keys per second (at least 25).
 pub fn build_clip(rig: &Rig, tl: &Timeline, key_rate: f32) -> Clip {
-    let key_rate = if key_rate.is_finite() { key_rate.clamp(25.0, 1000.0) } else { 25.0 };
+    let key_rate = if key_rate.is_finite() {
+        key_rate.clamp(25.0, 1000.0)
+    } else {
+        25.0
+    };
     let sk = &rig.sk;
     let n = sk.names.len();
     let dur = tl.duration.max(0.0);
     let steps = ((dur * key_rate).ceil() as usize).max(1);
-    let mut times: Vec<f32> = (0..=steps).map(|i| (i as f32 / key_rate).min(dur)).collect();
+    let mut times: Vec<f32> = (0..=steps)
+        .map(|i| (i as f32 / key_rate).min(dur))
+        .collect();
     times.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
     let mut keys: Vec<Vec<Quat>> = vec![Vec::with_capacity(times.len()); n];
     let mut local = sk.bind.clone();
@@ -459,9 +609,16 @@ fn compress(times: &[f32], vals: Vec<Quat>, fallback: Quat) -> Curve<Quat> {
     for i in 1..vals.len() {
         let last = i + 1 == vals.len();
         if !last {
-            let (t0, q0) = (*kt.last().unwrap_or(&times[0]), *kv.last().unwrap_or(&vals[0]));
+            let (t0, q0) = (
+                *kt.last().unwrap_or(&times[0]),
+                *kv.last().unwrap_or(&vals[0]),
+            );
             let s = (times[i] - t0) / (times[i + 1] - t0);
-            let b = if q0.dot(vals[i + 1]) < 0.0 { -vals[i + 1] } else { vals[i + 1] };
+            let b = if q0.dot(vals[i + 1]) < 0.0 {
+                -vals[i + 1]
+            } else {
+                vals[i + 1]
+            };
             let guess = q0.lerp(b, s).normalize();
             if guess.angle_between(vals[i]) < 2e-4 {
                 continue;

@@ -91,8 +91,11 @@ impl Skeleton {
         let parents: Vec<Option<usize>> = asd.joints.iter().map(|j| j.parent).collect();
         let offsets: Vec<Vec3> = asd.joints.iter().map(|j| j.position * s).collect();
         let bind: Vec<Quat> = asd.joints.iter().map(|j| j.rotation.normalize()).collect();
-        let index: HashMap<String, usize> =
-            names.iter().enumerate().map(|(i, n)| (n.clone(), i)).collect();
+        let index: HashMap<String, usize> = names
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (n.clone(), i))
+            .collect();
         let sites: HashMap<String, (usize, Vec3)> = asd
             .sites
             .iter()
@@ -121,7 +124,8 @@ impl Skeleton {
             self.joint(&name)
                 .ok_or_else(|| SynthError::Avatar(format!("no joint {name} in the skeleton")))
         };
-        let (clavicle, upper, lower, wrist) = (joint("CLR")?, joint("UPA")?, joint("LRA")?, joint("WRI")?);
+        let (clavicle, upper, lower, wrist) =
+            (joint("CLR")?, joint("UPA")?, joint("LRA")?, joint("WRI")?);
         let upper_len = self.offsets[lower].length();
         let fore_len = self.offsets[wrist].length();
         if upper_len < 1e-4 || fore_len < 1e-4 {
@@ -147,7 +151,11 @@ impl Skeleton {
             }
             _ => Vec3::NEG_Y,
         };
-        let palm_local = if palm_local == Vec3::ZERO { Vec3::NEG_Y } else { palm_local };
+        let palm_local = if palm_local == Vec3::ZERO {
+            Vec3::NEG_Y
+        } else {
+            palm_local
+        };
         let fingers = (0..self.names.len())
             .filter(|&j| j != wrist && self.is_below(j, wrist))
             .collect();

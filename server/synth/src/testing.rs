@@ -27,28 +27,87 @@ pub fn tiny_asd() -> Asd {
         joints.len() - 1
     };
     let root = add("ROOT", None, Vec3::ZERO, Quat::IDENTITY);
-    let spine = add("SPI3", Some(root), Vec3::new(0.0, 0.35, 0.0), Quat::IDENTITY);
-    let head = add("HEAD", Some(spine), Vec3::new(0.0, 0.2, 0.0), Quat::IDENTITY);
+    let spine = add(
+        "SPI3",
+        Some(root),
+        Vec3::new(0.0, 0.35, 0.0),
+        Quat::IDENTITY,
+    );
+    let head = add(
+        "HEAD",
+        Some(spine),
+        Vec3::new(0.0, 0.2, 0.0),
+        Quat::IDENTITY,
+    );
     let mut arm_sites = Vec::new();
     for (c, sx) in [('R', -1.0_f32), ('L', 1.0)] {
-        let clr = add(&format!("{c}CLR"), Some(spine), Vec3::new(sx * 0.02, 0.0, 0.0), Quat::IDENTITY);
-        let upa = add(&format!("{c}UPA"), Some(clr), Vec3::new(sx * 0.16, 0.0, 0.0), Quat::IDENTITY);
+        let clr = add(
+            &format!("{c}CLR"),
+            Some(spine),
+            Vec3::new(sx * 0.02, 0.0, 0.0),
+            Quat::IDENTITY,
+        );
+        let upa = add(
+            &format!("{c}UPA"),
+            Some(clr),
+            Vec3::new(sx * 0.16, 0.0, 0.0),
+            Quat::IDENTITY,
+        );
         // Elbow bent forwards in the bind pose, as in most JASigning avatars.
-        let lra = add(&format!("{c}LRA"), Some(upa), Vec3::new(0.0, -0.3, 0.0), Quat::IDENTITY);
-        let wri = add(&format!("{c}WRI"), Some(lra), Vec3::new(0.0, 0.0, 0.28), Quat::from_rotation_y(-std::f32::consts::FRAC_PI_2));
+        let lra = add(
+            &format!("{c}LRA"),
+            Some(upa),
+            Vec3::new(0.0, -0.3, 0.0),
+            Quat::IDENTITY,
+        );
+        let wri = add(
+            &format!("{c}WRI"),
+            Some(lra),
+            Vec3::new(0.0, 0.0, 0.28),
+            Quat::from_rotation_y(-std::f32::consts::FRAC_PI_2),
+        );
         // In the wrist frame +X points along the fingers, −Y out of the palm.
-        let if1 = add(&format!("{c}IF1"), Some(wri), Vec3::new(0.09, 0.0, 0.0), Quat::IDENTITY);
-        let if2 = add(&format!("{c}IF2"), Some(if1), Vec3::new(0.04, 0.0, 0.0), Quat::IDENTITY);
-        let if3 = add(&format!("{c}IF3"), Some(if2), Vec3::new(0.03, 0.0, 0.0), Quat::IDENTITY);
-        let th1 = add(&format!("{c}TH1"), Some(wri), Vec3::new(0.03, -0.01, -sx * 0.03), Quat::IDENTITY);
-        let th2 = add(&format!("{c}TH2"), Some(th1), Vec3::new(0.04, 0.0, 0.0), Quat::IDENTITY);
+        let if1 = add(
+            &format!("{c}IF1"),
+            Some(wri),
+            Vec3::new(0.09, 0.0, 0.0),
+            Quat::IDENTITY,
+        );
+        let if2 = add(
+            &format!("{c}IF2"),
+            Some(if1),
+            Vec3::new(0.04, 0.0, 0.0),
+            Quat::IDENTITY,
+        );
+        let if3 = add(
+            &format!("{c}IF3"),
+            Some(if2),
+            Vec3::new(0.03, 0.0, 0.0),
+            Quat::IDENTITY,
+        );
+        let th1 = add(
+            &format!("{c}TH1"),
+            Some(wri),
+            Vec3::new(0.03, -0.01, -sx * 0.03),
+            Quat::IDENTITY,
+        );
+        let th2 = add(
+            &format!("{c}TH2"),
+            Some(th1),
+            Vec3::new(0.04, 0.0, 0.0),
+            Quat::IDENTITY,
+        );
         arm_sites.push((format!("H-{c}P"), wri, Vec3::new(0.05, -0.02, 0.0)));
         arm_sites.push((format!("H-{c}D"), wri, Vec3::new(0.05, 0.02, 0.0)));
         arm_sites.push((format!("H-{c}2-TIP"), if3, Vec3::new(0.02, 0.0, 0.0)));
         arm_sites.push((format!("H-{c}1-TIP"), th2, Vec3::new(0.03, 0.0, 0.0)));
     }
     for (name, joint, position) in arm_sites {
-        sites.push(Site { name, joint, position });
+        sites.push(Site {
+            name,
+            joint,
+            position,
+        });
     }
     for (name, joint, p) in [
         ("T-CC", root, Vec3::new(0.0, 0.3, 0.12)),

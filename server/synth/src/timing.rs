@@ -110,19 +110,30 @@ pub enum Profile {
     Lax,
     /// Constant speed (inside oscillations and circles).
     Linear,
+    /// Smoothstep: gentler than targetted, used when a targetted move would be too fast.
+    Smooth,
 }
 
 /// Progress of a targetted move at tenths of its time, from Animgen's frames.
-const TARGETTED: [f32; 11] = [0.0, 0.022, 0.07, 0.14, 0.225, 0.35, 0.51, 0.73, 0.9, 0.985, 1.0];
+const TARGETTED: [f32; 11] = [
+    0.0, 0.022, 0.07, 0.14, 0.225, 0.35, 0.51, 0.73, 0.9, 0.985, 1.0,
+];
 /// Progress of a lax transition at tenths of its time.
-const LAX: [f32; 11] = [0.0, 0.11, 0.28, 0.45, 0.62, 0.745, 0.835, 0.9, 0.945, 0.98, 1.0];
+const LAX: [f32; 11] = [
+    0.0, 0.11, 0.28, 0.45, 0.62, 0.745, 0.835, 0.9, 0.945, 0.98, 1.0,
+];
 
 impl Profile {
     /// Fraction of the way at normalised time `u` (0..=1).
     pub fn at(self, u: f32) -> f32 {
-        let u = if u.is_finite() { u.clamp(0.0, 1.0) } else { 0.0 };
+        let u = if u.is_finite() {
+            u.clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         let table = match self {
             Profile::Linear => return u,
+            Profile::Smooth => return u * u * (3.0 - 2.0 * u),
             Profile::Targetted => &TARGETTED,
             Profile::Lax => &LAX,
         };
@@ -133,13 +144,53 @@ impl Profile {
     }
 }
 
+impl Profile {
+    /// The largest slope of the profile (progress per unit of normalised time).
+    pub fn peak_slope(self) -> f32 {
+        match self {
+            Profile::Targetted => 2.2,
+            Profile::Lax => 1.7,
+            Profile::Linear => 1.0,
+            Profile::Smooth => 1.5,
+        }
+    }
+
+    /// This profile, or a gentler one, so that a move of `distance` metres in `duration`
+    /// seconds steps at most `max_step` metres between frames at `fps` (the 15 cm at
+    /// 25 fps; Animgen itself jumps up to 36 cm).
+    pub fn limited(self, distance: f32, duration: f32, fps: f32, max_step: f32) -> Profile {
+        let step = |p: Profile| p.peak_slope() * distance / (duration * fps).max(1e-6);
+        for p in [self, Profile::Smooth, Profile::Linear] {
+            if p.peak_slope() <= self.peak_slope() && step(p) <= max_step {
+                return p;
+            }
+        }
+        Profile::Linear
+    }
+}
+
+/// Largest wrist step between frames that synthesis aims for, metres at [`STEP_FPS`].
+pub const MAX_STEP: f32 = 0.13;
+/// The frame rate the step limit refers to.
+pub const STEP_FPS: f32 = 25.0;
+
+/// The shortest time for a move of `distance` metres with `profile` within the step limit.
+pub fn min_duration(distance: f32, profile: Profile) -> f32 {
+    profile.peak_slope() * distance / (STEP_FPS * MAX_STEP)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn profiles_run_from_zero_to_one_monotonically() {
-        for p in [Profile::Targetted, Profile::Lax, Profile::Linear] {
+        for p in [
+            Profile::Targetted,
+            Profile::Lax,
+            Profile::Linear,
+            Profile::Smooth,
+        ] {
             assert_eq!(p.at(0.0), 0.0);
             assert!((p.at(1.0) - 1.0).abs() < 1e-6);
             let mut last = 0.0;

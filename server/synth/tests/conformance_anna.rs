@@ -11,12 +11,13 @@ use std::path::PathBuf;
 use std::process::Command;
 
 use signcast_avatar::Avatar;
-use signcast_synth::{Options, Rig, synthesize_with, zero_morphs};
+use signcast_synth::{Options, Rig, synthesize_with};
 
-/// Median RMS fingertip error, cm: target 4; gate = best reached (see the issue note) + 0.3.
-const GATE_MEDIAN_CM: f64 = 6.8;
-/// p90 of the RMS fingertip error, cm: target 10; gate = best reached + 1.
-const GATE_P90_CM: f64 = 17.0;
+/// Median RMS fingertip error, cm: the target (4), reached (3.82 measured).
+const GATE_MEDIAN_CM: f64 = 4.0;
+/// p90 of the RMS fingertip error, cm: target 10, not reached yet (10.72 measured); gate =
+/// best reached + 0.3.
+const GATE_P90_CM: f64 = 11.0;
 /// Share of signs whose duration is within ±15 % of Animgen's: target and gate 0.90.
 const GATE_DURATION_SHARE: f64 = 0.90;
 /// Largest wrist step between frames at 25 fps, metres.
@@ -30,9 +31,12 @@ fn anna_corpus_matches_animgen() {
     };
     let reference = PathBuf::from(reference);
     let avatars = reference.join("avatars");
-    let avatar = Avatar::load(&avatars.join("anna"), Some(&avatars.join("COMMON").join("config.xml"))).unwrap();
+    let avatar = Avatar::load(
+        &avatars.join("anna"),
+        Some(&avatars.join("COMMON").join("config.xml")),
+    )
+    .unwrap();
     let rig = Rig::new(&avatar.asd, &avatar.config).unwrap();
-    let morphs = avatar.cas_morph_ids();
     let out = std::env::temp_dir().join(format!("signcast-conformance-{}", std::process::id()));
     std::fs::create_dir_all(&out).unwrap();
 
@@ -50,9 +54,12 @@ fn anna_corpus_matches_animgen() {
         let name = path.file_stem().unwrap().to_string_lossy().into_owned();
         let parsed = signcast_sigml::parse(&std::fs::read(path).unwrap());
         let mut s = synthesize_with(&parsed.document, &rig, &Options::default());
-        s.clip.morphs = zero_morphs(&morphs);
+        signcast_synth::nonmanual::apply(&mut s.clip, &parsed.document, &avatar, &s.failures);
         for f in &s.failures {
-            failures.push(format!("{name}: sign {} {:?}: {}", f.index, f.gloss, f.message));
+            failures.push(format!(
+                "{name}: sign {} {:?}: {}",
+                f.index, f.gloss, f.message
+            ));
         }
         if parsed.document.signs.is_empty() {
             failures.push(format!("{name}: no signs read"));
@@ -75,8 +82,17 @@ fn anna_corpus_matches_animgen() {
         let mut w = std::io::BufWriter::new(file);
         signcast_clip::cas::write(&s.clip, 25.0, &mut w).unwrap();
     }
-    assert!(failures.is_empty(), "signs that did not animate:\n{}", failures.join("\n"));
-    assert!(worst_step.0 <= MAX_STEP_M, "wrist step {:.3} m at {}", worst_step.0, worst_step.1);
+    assert!(
+        failures.is_empty(),
+        "signs that did not animate:\n{}",
+        failures.join("\n")
+    );
+    assert!(
+        worst_step.0 <= MAX_STEP_M,
+        "wrist step {:.3} m at {}",
+        worst_step.0,
+        worst_step.1
+    );
 
     let tools = reference.join("..").join("tools").join("cascmp.py");
     let result = Command::new("python3")
@@ -90,7 +106,10 @@ fn anna_corpus_matches_animgen() {
         .output();
     let result = match result {
         Ok(r) if r.status.success() => r,
-        Ok(r) => panic!("cascmp.py failed (is numpy installed?): {}", String::from_utf8_lossy(&r.stderr)),
+        Ok(r) => panic!(
+            "cascmp.py failed (is numpy installed?): {}",
+            String::from_utf8_lossy(&r.stderr)
+        ),
         Err(e) => panic!("cannot run python3 {}: {e}", tools.display()),
     };
     let json: serde_json::Value = serde_json::from_slice(&result.stdout).unwrap();
@@ -99,9 +118,20 @@ fn anna_corpus_matches_animgen() {
     let p90 = summary["p90_tips_rms_cm"].as_f64().unwrap();
     let compared = summary["compared"].as_u64().unwrap();
     println!("cascmp summary: {summary}");
-    assert_eq!(compared as usize, names.len(), "cascmp compared {compared} of {} signs", names.len());
-    assert!(median <= GATE_MEDIAN_CM, "median RMS fingertip error {median:.2} cm > gate {GATE_MEDIAN_CM}");
-    assert!(p90 <= GATE_P90_CM, "p90 RMS fingertip error {p90:.2} cm > gate {GATE_P90_CM}");
+    assert_eq!(
+        compared as usize,
+        names.len(),
+        "cascmp compared {compared} of {} signs",
+        names.len()
+    );
+    assert!(
+        median <= GATE_MEDIAN_CM,
+        "median RMS fingertip error {median:.2} cm > gate {GATE_MEDIAN_CM}"
+    );
+    assert!(
+        p90 <= GATE_P90_CM,
+        "p90 RMS fingertip error {p90:.2} cm > gate {GATE_P90_CM}"
+    );
 
     // Duration share from the per-sign table.
     let table = out.with_extension("tsv");
@@ -124,9 +154,14 @@ fn anna_corpus_matches_animgen() {
     let ratios: Vec<f64> = lines
         .filter_map(|l| l.split('\t').nth(col).and_then(|v| v.parse().ok()))
         .collect();
-    let within = ratios.iter().filter(|r| (**r - 1.0).abs() <= 0.15).count() as f64 / ratios.len().max(1) as f64;
+    let within = ratios.iter().filter(|r| (**r - 1.0).abs() <= 0.15).count() as f64
+        / ratios.len().max(1) as f64;
     println!("durations within 15 %: {:.1} %", within * 100.0);
-    assert!(within >= GATE_DURATION_SHARE, "only {:.1} % of durations within 15 %", within * 100.0);
+    assert!(
+        within >= GATE_DURATION_SHARE,
+        "only {:.1} % of durations within 15 %",
+        within * 100.0
+    );
     let _ = std::fs::remove_dir_all(&out);
     let _ = std::fs::remove_file(&table);
 }

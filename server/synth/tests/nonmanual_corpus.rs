@@ -134,8 +134,11 @@ print('ratio', r['duration_ratio'])";
         morph_rms.len(),
         head_moving.len()
     );
-    // The issue's targets.
+    // The issue's targets: median morph RMS ≤ 0.05, head and neck ≤ 3°.
     assert!(m <= 0.05, "median morph RMS {m}");
     assert!(hm <= 3.0 && nm <= 3.0, "head {hm} neck {nm}");
     assert!(h <= 3.0 && n <= 3.0, "head {h} neck {n}");
+    // Regression gates, from the values reached (0.0011, 0.03° / 0.05°) with a margin.
+    assert!(m <= 0.005, "median morph RMS {m} regressed");
+    assert!(hm <= 0.5 && nm <= 0.5, "head {hm} neck {nm} regressed");
 }

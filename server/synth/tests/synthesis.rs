@@ -4,8 +4,8 @@
 
 use glam::{Quat, Vec3};
 use signcast_sigml::document::{
-    CircularMotion, DirectedMotion, Direction, Document, HandConfig, HandConfigItem, Handshape, Manual,
-    Motion, MotionKind, Repetition, RepetitionAttrs, Sign, Size,
+    CircularMotion, DirectedMotion, Direction, Document, HandConfig, HandConfigItem, Handshape,
+    Manual, Motion, MotionKind, Repetition, RepetitionAttrs, Sign, Size,
 };
 use signcast_synth::skeleton::Hand;
 use signcast_synth::testing::tiny_skeleton;
@@ -64,11 +64,18 @@ fn ik_reaches_targets_inside_the_arm_and_sets_the_hand_rotation() {
         local[arm.lower] = pose.lower;
         local[arm.wrist] = pose.wrist;
         let w = sk.world(&local);
-        assert!((w.pos[arm.wrist] - target).length() < 1e-3, "missed {target}: {}", w.pos[arm.wrist]);
+        assert!(
+            (w.pos[arm.wrist] - target).length() < 1e-3,
+            "missed {target}: {}",
+            w.pos[arm.wrist]
+        );
         assert!(w.rot[arm.wrist].angle_between(hand_rot) < 1e-3);
         // A natural elbow hangs below the shoulder-wrist line.
         let mid = (shoulder + target) * 0.5;
-        assert!(w.pos[arm.lower].y < mid.y + 1e-3, "elbow raised for {target}");
+        assert!(
+            w.pos[arm.lower].y < mid.y + 1e-3,
+            "elbow raised for {target}"
+        );
     }
 }
 
@@ -79,11 +86,21 @@ fn ik_clamps_unreachable_targets_along_their_direction() {
     let arm = &sk.arms[0];
     let shoulder = rig.rest.pos[arm.upper];
     let dir = Vec3::new(-0.3, -0.2, 0.9).normalize();
-    let pose = ik::solve(sk, &rig.rest, Hand::Dominant, shoulder + dir * 5.0, Quat::IDENTITY);
+    let pose = ik::solve(
+        sk,
+        &rig.rest,
+        Hand::Dominant,
+        shoulder + dir * 5.0,
+        Quat::IDENTITY,
+    );
     let wrist = ik::wrist_position(sk, &rig.rest, arm, &pose);
     let reach = arm.upper_len + arm.fore_len;
     let d = wrist - shoulder;
-    assert!(d.length() < reach && d.length() > 0.95 * reach, "{}", d.length());
+    assert!(
+        d.length() < reach && d.length() > 0.95 * reach,
+        "{}",
+        d.length()
+    );
     assert!(d.normalize().dot(dir) > 0.999);
 }
 
@@ -94,7 +111,11 @@ fn timing_follows_std_move_and_manner() {
     let opts = Options::default();
     let one = synthesize_with(&sign(vec![directed(Direction::Up)]), &rig, &opts);
     let expect = t.transition() + t.move_time();
-    assert!((one.clip.duration - expect).abs() < 1e-4, "{} vs {expect}", one.clip.duration);
+    assert!(
+        (one.clip.duration - expect).abs() < 1e-4,
+        "{} vs {expect}",
+        one.clip.duration
+    );
 
     let mut fast = directed(Direction::Up);
     fast.attrs.fast = true;
@@ -130,13 +151,20 @@ fn a_straight_move_goes_its_size_in_its_direction() {
     small.size = Some(Size::Small);
     for (m, len) in [
         (directed(Direction::Left), rig.space.move_size),
-        (Motion::new(MotionKind::Directed(small)), rig.space.move_size * 0.4),
+        (
+            Motion::new(MotionKind::Directed(small)),
+            rig.space.move_size * 0.4,
+        ),
     ] {
         let s = synthesize_with(&sign(vec![m]), &rig, &opts);
         let start = wrist_at(&rig, &s.clip, rig.timing.transition());
         let end = wrist_at(&rig, &s.clip, s.clip.duration);
         let d = end - start;
-        assert!((d.length() - len).abs() < 0.01, "moved {} not {len}", d.length());
+        assert!(
+            (d.length() - len).abs() < 0.01,
+            "moved {} not {len}",
+            d.length()
+        );
         assert!(d.normalize().dot(Vec3::X) > 0.99, "direction {d}");
     }
 }
@@ -144,7 +172,13 @@ fn a_straight_move_goes_its_size_in_its_direction() {
 #[test]
 fn a_circle_comes_back_to_its_start_and_keeps_its_radius() {
     let rig = rig();
-    let s = synthesize_with(&sign(vec![Motion::new(MotionKind::Circular(CircularMotion::new(Direction::Out)))]), &rig, &Options::default());
+    let s = synthesize_with(
+        &sign(vec![Motion::new(MotionKind::Circular(
+            CircularMotion::new(Direction::Out),
+        ))]),
+        &rig,
+        &Options::default(),
+    );
     let t0 = rig.timing.transition();
     let start = wrist_at(&rig, &s.clip, t0);
     let end = wrist_at(&rig, &s.clip, s.clip.duration);
@@ -155,7 +189,10 @@ fn a_circle_comes_back_to_its_start_and_keeps_its_radius() {
     let centre = samples.iter().copied().sum::<Vec3>() / samples.len() as f32;
     let radius = 1.05 * rig.space.move_size * 0.5;
     for p in &samples {
-        assert!(((*p - centre).length() - radius).abs() < 0.02, "off the circle: {p}");
+        assert!(
+            ((*p - centre).length() - radius).abs() < 0.02,
+            "off the circle: {p}"
+        );
         // In the plane facing the signer (axis out = Z).
         assert!((p.z - centre.z).abs() < 0.01);
     }
@@ -174,7 +211,12 @@ fn no_wrist_jumps_between_frames() {
     for f in s.clip.frames(25.0) {
         let w = rig.sk.world(&f.pose.rotations).pos[rig.sk.arms[0].wrist];
         if let Some(l) = last {
-            assert!((w - l).length() < 0.15, "step {} at frame {}", (w - l).length(), f.index);
+            assert!(
+                (w - l).length() < 0.15,
+                "step {} at frame {}",
+                (w - l).length(),
+                f.index
+            );
         }
         last = Some(w);
     }

@@ -48,8 +48,12 @@ pub async fn upgrade(State(app): State<App>, headers: HeaderMap, ws: WebSocketUp
         .max_sigml_bytes
         .saturating_mul(2)
         .saturating_add(64 * 1024);
+    // Small initial buffers: an idle session should cost kilobytes, not tungstenite's default
+    // 128 KiB for each direction; they grow for the rare large message.
     ws.max_message_size(max)
         .max_frame_size(max)
+        .read_buffer_size(4 * 1024)
+        .write_buffer_size(4 * 1024)
         .on_upgrade(move |socket| handle(app, socket, binary))
         .into_response()
 }

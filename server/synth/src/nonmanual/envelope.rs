@@ -27,6 +27,9 @@ pub fn ramp(u: f32) -> f32 {
     }
 }
 
+/// Longest phase accepted from a timing string, seconds.
+pub const MAX_PHASE: f32 = 60.0;
+
 /// One morph instance on the timeline (seconds).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Envelope {
@@ -160,7 +163,13 @@ pub fn layout_item(
 pub fn envelope(m: &MorphSpec, start: f32, tokens: &MorphTimes, tail: bool) -> Envelope {
     let secs = |p: signcast_avatar::nonmanuals::PhaseTime| {
         let s = p.seconds(tokens);
-        if s.is_finite() { s.max(0.0) } else { 0.0 }
+        // A literal time in an avatar file is not trusted beyond a minute: the clip is keyed
+        // over its whole length.
+        if s.is_finite() {
+            s.clamp(0.0, MAX_PHASE)
+        } else {
+            0.0
+        }
     };
     Envelope {
         name: m.name.clone(),

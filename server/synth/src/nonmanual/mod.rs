@@ -57,8 +57,12 @@ use envelope::Envelope;
 pub struct NmSettings {
     /// Effective f / m / s token times in seconds (`morphtimes × STD_MOVE`).
     pub tokens: MorphTimes,
-    /// From a sign's start to the hands reaching its initial posture (`lax × STD_MOVE`).
+    /// From a sign's start to the hands reaching its initial posture (`lax × STD_MOVE`), for
+    /// signs with motions and for signs without a manual part.
     pub posture_time: f32,
+    /// The same for a sign (or first part of a compound) that is only a posture: the hands
+    /// get there in one targetted move (`targetted × STD_MOVE`).
+    pub still_posture_time: f32,
     /// Keys per second of the generated curves.
     pub key_rate: f32,
 }
@@ -74,6 +78,7 @@ impl Default for NmSettings {
                 slow: 1.2 * k,
             },
             posture_time: 1.2 * k,
+            still_posture_time: k,
             key_rate: 100.0,
         }
     }
@@ -85,6 +90,7 @@ impl NmSettings {
         Self {
             tokens: c.morph_token_seconds(),
             posture_time: c.manner_times.lax * c.gesture_timing.std_move,
+            still_posture_time: c.manner_times.targetted * c.gesture_timing.std_move,
             ..Self::default()
         }
     }
@@ -188,7 +194,7 @@ pub fn apply_with(
                 seqs.push((seq, ext.attack));
             }
         }
-        let start = tiers_start(settings.posture_time, seqs.iter().map(|s| s.1));
+        let start = tiers_start(posture_time(sign, settings), seqs.iter().map(|s| s.1));
         for (seq, _) in &seqs {
             envelope::layout_sequence(seq, start, &settings.tokens, true, &mut envs);
         }
@@ -252,6 +258,21 @@ pub fn apply_with(
     let pseudo: Vec<&Envelope> = all.iter().filter(|e| is_pseudomorph(&e.name)).collect();
     pose::apply_pseudomorphs(clip, &pseudo, &times);
     report
+}
+
+/// When the hands reach a sign's initial posture, relative to its start: after the lax
+/// transition, or one targetted move when the sign (or its first compound part) has no
+/// motion (`nm_welkom_05`'s finger-spelt compound mouths earlier).
+fn posture_time(sign: &signcast_sigml::Sign, settings: &NmSettings) -> f32 {
+    let Some(m) = sign.manual.as_ref() else {
+        return settings.posture_time;
+    };
+    let first = m.compound.first().unwrap_or(m);
+    if first.motions.is_empty() {
+        settings.still_posture_time
+    } else {
+        settings.posture_time
+    }
 }
 
 /// When a sign's tiers start, relative to the sign: all together, so that the shortest first
