@@ -257,7 +257,7 @@ window.signcastViewer = {
   play: start,
   pause: () => setPlaying(false),
   resume: () => setPlaying(true),
-  seek: (t) => { state.time = t; },
+  seek: (t) => { state.time = t; ui.seek.value = String(t); },
   setSpeed: (s) => { ui.speed.value = String(s); },
 };
 requestAnimationFrame(tick);

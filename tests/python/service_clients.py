@@ -126,11 +126,6 @@ def grpc_checks(c, pb, pb_grpc, addr, avatar):
         c.check("grpc malformed XML is INVALID_ARGUMENT", False, "no error")
     except grpc.RpcError as e:
         c.check("grpc malformed XML is INVALID_ARGUMENT", e.code() == grpc.StatusCode.INVALID_ARGUMENT, e.code())
-    try:
-        list(stub.Render(pb.RenderRequest(avatar=avatar, sigml=sigml(1)), timeout=10))
-        c.check("grpc Render is UNIMPLEMENTED", False, "no error")
-    except grpc.RpcError as e:
-        c.check("grpc Render is UNIMPLEMENTED", e.code() == grpc.StatusCode.UNIMPLEMENTED, e.code())
     channel.close()
 
 

@@ -134,6 +134,16 @@ async fn main() -> anyhow::Result<()> {
             dropped += d;
         }
     }
+    // Marks at the very end of the clip come due once the last frame has been shown.
+    for s in playback.due_signs(f64::INFINITY) {
+        println!(
+            "{:7.3} s  sign {} {} {}",
+            start.elapsed().as_secs_f64(),
+            s.sign,
+            if s.start { "start" } else { "end  " },
+            s.gloss
+        );
+    }
     let played = first_shown.map_or(0.0, |t| t.elapsed().as_secs_f64());
     let fps = if played > 0.0 {
         shown.saturating_sub(1) as f64 / played

@@ -335,29 +335,20 @@ fn target_names(mesh: &gltf::Mesh<'_>) -> Vec<String> {
         .unwrap_or_default()
 }
 
-/// Nodes ordered parents first; a cycle (invalid glTF) is an error rather than a hang.
+/// Nodes ordered parents first (by depth); a cycle (invalid glTF) is an error, not a hang.
 fn parent_first(nodes: &[Node]) -> Result<Vec<usize>, ClientError> {
-    let mut depth = vec![usize::MAX; nodes.len()];
+    let mut depth = Vec::with_capacity(nodes.len());
     for start in 0..nodes.len() {
-        let mut chain = Vec::new();
-        let mut cur = Some(start);
-        while let Some(i) = cur {
-            if depth.get(i).is_some_and(|&d| d != usize::MAX) {
-                break;
-            }
-            if chain.contains(&i) || chain.len() > nodes.len() {
-                return Err(err(format!("node {i} is its own ancestor")));
-            }
-            chain.push(i);
-            cur = nodes.get(i).and_then(|n| n.parent);
-        }
-        let mut d = cur.and_then(|i| depth.get(i).copied()).map_or(0, |d| d + 1);
-        for &i in chain.iter().rev() {
-            if let Some(slot) = depth.get_mut(i) {
-                *slot = d;
-            }
+        let mut d = 0usize;
+        let mut cur = nodes.get(start).and_then(|n| n.parent);
+        while let Some(p) = cur {
             d += 1;
+            if d > nodes.len() {
+                return Err(err(format!("node {start} is its own ancestor")));
+            }
+            cur = nodes.get(p).and_then(|n| n.parent);
         }
+        depth.push(d);
     }
     let mut order: Vec<usize> = (0..nodes.len()).collect();
     order.sort_by_key(|&i| depth.get(i).copied().unwrap_or(0));

@@ -68,7 +68,10 @@ impl Client {
     /// # Errors
     /// [`ClientError::Rpc`] from the server (e.g. unknown avatar).
     pub async fn rig(&mut self, name: &str) -> Result<v1::AvatarAsset, ClientError> {
-        let req = v1::GetAvatarRequest { name: name.to_string(), skip_glb: true };
+        let req = v1::GetAvatarRequest {
+            name: name.to_string(),
+            skip_glb: true,
+        };
         Ok(self.grpc.get_avatar(req).await?.into_inner())
     }
 

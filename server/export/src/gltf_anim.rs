@@ -94,7 +94,7 @@ pub fn to_gltf_with_animation(glb: &[u8], clip: &Clip, fps: f32) -> Result<Vec<u
                    kind: &str,
                    count: usize,
                    minmax: Option<(f32, f32)>| {
-        while bin.len() % 4 != 0 {
+        while !bin.len().is_multiple_of(4) {
             bin.push(0);
         }
         let offset = bin.len();
@@ -156,7 +156,7 @@ pub fn to_gltf_with_animation(glb: &[u8], clip: &Clip, fps: f32) -> Result<Vec<u
     }
     doc["accessors"] = Value::Array(accessors);
     doc["bufferViews"] = Value::Array(views);
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
     match doc["buffers"].as_array_mut() {
@@ -184,7 +184,7 @@ fn take_array(doc: &mut Value, key: &str) -> Vec<Value> {
 
 fn write_glb(doc: &Value, bin: &[u8]) -> Result<Vec<u8>, ExportError> {
     let mut json = serde_json::to_vec(doc).map_err(|e| ExportError::Glb(e.to_string()))?;
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
     let total = 12 + 8 + json.len() + 8 + bin.len();

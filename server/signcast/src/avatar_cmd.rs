@@ -7,8 +7,8 @@ use std::process::ExitCode;
 use anyhow::Context;
 use serde_json::json;
 use signcast_avatar::avatar::Avatar;
-use signcast_avatar::validate::{self, Severity};
 use signcast_avatar::avatardef;
+use signcast_avatar::validate::{self, Severity};
 
 /// The avatar subcommands.
 #[derive(Debug, clap::Subcommand)]

@@ -7,9 +7,9 @@
 use clap::{Parser, Subcommand};
 
 mod animate_cmd;
-mod avatars;
 mod avatar_cmd;
 mod avatar_import_cmd;
+mod avatars;
 mod bench_cmd;
 mod render_cmd;
 mod serve;
@@ -48,8 +48,7 @@ enum Command {
 fn main() -> std::process::ExitCode {
     tracing_subscriber::fmt()
         .with_env_filter(
-            tracing_subscriber::EnvFilter::try_from_default_env()
-                .unwrap_or_else(|_| "warn".into()),
+            tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "warn".into()),
         )
         .with_writer(std::io::stderr)
         .init();

@@ -54,7 +54,10 @@ pub struct RenderArgs {
 
 pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
     if !(args.fps.is_finite() && args.fps > 0.0 && args.fps <= 240.0) {
-        anyhow::bail!("--fps must be a positive number up to 240, got {}", args.fps);
+        anyhow::bail!(
+            "--fps must be a positive number up to 240, got {}",
+            args.fps
+        );
     }
     let avatar_dir = match &args.avatar_dir {
         Some(d) => d.clone(),
@@ -79,11 +82,17 @@ pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
     }
     let synth = signcast_synth::synthesize_with(&parsed.document, &rig, &Options { fps: args.fps });
     for f in &synth.failures {
-        eprintln!("{}: sign {} ({:?}) skipped: {}", args.input, f.index, f.gloss, f.message);
+        eprintln!(
+            "{}: sign {} ({:?}) skipped: {}",
+            args.input, f.index, f.gloss, f.message
+        );
         failed = true;
     }
     if synth.clip.signs.is_empty() {
-        anyhow::bail!("{}: no sign could be animated; nothing rendered", args.input);
+        anyhow::bail!(
+            "{}: no sign could be animated; nothing rendered",
+            args.input
+        );
     }
 
     let glb = avatar
@@ -122,7 +131,11 @@ pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
         synth.clip.signs.len(),
         synth.clip.duration
     );
-    Ok(if failed { ExitCode::from(1) } else { ExitCode::SUCCESS })
+    Ok(if failed {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {

@@ -52,34 +52,89 @@ pub struct VmcArgs {
 /// Our 4-character bones → Unity HumanBodyBones. Bones without a humanoid counterpart
 /// (metacarpals, end markers) are not sent.
 const BONES: &[(&str, &str)] = &[
-    ("ROOT", "Hips"), ("SPI1", "Spine"), ("SPI2", "Chest"), ("SPI3", "UpperChest"),
-    ("NEC1", "Neck"), ("HEAD", "Head"), ("LEYE", "LeftEye"), ("REYE", "RightEye"),
-    ("LCLR", "LeftShoulder"), ("LUPA", "LeftUpperArm"), ("LLRA", "LeftLowerArm"), ("LWRI", "LeftHand"),
-    ("RCLR", "RightShoulder"), ("RUPA", "RightUpperArm"), ("RLRA", "RightLowerArm"), ("RWRI", "RightHand"),
-    ("LTH1", "LeftThumbProximal"), ("LTH2", "LeftThumbIntermediate"), ("LTH3", "LeftThumbDistal"),
-    ("LIF1", "LeftIndexProximal"), ("LIF2", "LeftIndexIntermediate"), ("LIF3", "LeftIndexDistal"),
-    ("LMF1", "LeftMiddleProximal"), ("LMF2", "LeftMiddleIntermediate"), ("LMF3", "LeftMiddleDistal"),
-    ("LRF1", "LeftRingProximal"), ("LRF2", "LeftRingIntermediate"), ("LRF3", "LeftRingDistal"),
-    ("LPF1", "LeftLittleProximal"), ("LPF2", "LeftLittleIntermediate"), ("LPF3", "LeftLittleDistal"),
-    ("RTH1", "RightThumbProximal"), ("RTH2", "RightThumbIntermediate"), ("RTH3", "RightThumbDistal"),
-    ("RIF1", "RightIndexProximal"), ("RIF2", "RightIndexIntermediate"), ("RIF3", "RightIndexDistal"),
-    ("RMF1", "RightMiddleProximal"), ("RMF2", "RightMiddleIntermediate"), ("RMF3", "RightMiddleDistal"),
-    ("RRF1", "RightRingProximal"), ("RRF2", "RightRingIntermediate"), ("RRF3", "RightRingDistal"),
-    ("RPF1", "RightLittleProximal"), ("RPF2", "RightLittleIntermediate"), ("RPF3", "RightLittleDistal"),
-    ("LTHG", "LeftUpperLeg"), ("LCLF", "LeftLowerLeg"), ("LFOT", "LeftFoot"),
-    ("RTHG", "RightUpperLeg"), ("RCLF", "RightLowerLeg"), ("RFOT", "RightFoot"),
+    ("ROOT", "Hips"),
+    ("SPI1", "Spine"),
+    ("SPI2", "Chest"),
+    ("SPI3", "UpperChest"),
+    ("NEC1", "Neck"),
+    ("HEAD", "Head"),
+    ("LEYE", "LeftEye"),
+    ("REYE", "RightEye"),
+    ("LCLR", "LeftShoulder"),
+    ("LUPA", "LeftUpperArm"),
+    ("LLRA", "LeftLowerArm"),
+    ("LWRI", "LeftHand"),
+    ("RCLR", "RightShoulder"),
+    ("RUPA", "RightUpperArm"),
+    ("RLRA", "RightLowerArm"),
+    ("RWRI", "RightHand"),
+    ("LTH1", "LeftThumbProximal"),
+    ("LTH2", "LeftThumbIntermediate"),
+    ("LTH3", "LeftThumbDistal"),
+    ("LIF1", "LeftIndexProximal"),
+    ("LIF2", "LeftIndexIntermediate"),
+    ("LIF3", "LeftIndexDistal"),
+    ("LMF1", "LeftMiddleProximal"),
+    ("LMF2", "LeftMiddleIntermediate"),
+    ("LMF3", "LeftMiddleDistal"),
+    ("LRF1", "LeftRingProximal"),
+    ("LRF2", "LeftRingIntermediate"),
+    ("LRF3", "LeftRingDistal"),
+    ("LPF1", "LeftLittleProximal"),
+    ("LPF2", "LeftLittleIntermediate"),
+    ("LPF3", "LeftLittleDistal"),
+    ("RTH1", "RightThumbProximal"),
+    ("RTH2", "RightThumbIntermediate"),
+    ("RTH3", "RightThumbDistal"),
+    ("RIF1", "RightIndexProximal"),
+    ("RIF2", "RightIndexIntermediate"),
+    ("RIF3", "RightIndexDistal"),
+    ("RMF1", "RightMiddleProximal"),
+    ("RMF2", "RightMiddleIntermediate"),
+    ("RMF3", "RightMiddleDistal"),
+    ("RRF1", "RightRingProximal"),
+    ("RRF2", "RightRingIntermediate"),
+    ("RRF3", "RightRingDistal"),
+    ("RPF1", "RightLittleProximal"),
+    ("RPF2", "RightLittleIntermediate"),
+    ("RPF3", "RightLittleDistal"),
+    ("LTHG", "LeftUpperLeg"),
+    ("LCLF", "LeftLowerLeg"),
+    ("LFOT", "LeftFoot"),
+    ("RTHG", "RightUpperLeg"),
+    ("RCLF", "RightLowerLeg"),
+    ("RFOT", "RightFoot"),
 ];
 
 /// Nonmanual morphs → VRM 1.0 preset expressions where one fits, else ARKit blend shapes.
 const MORPHS: &[(&str, &str)] = &[
-    ("aaa", "aa"), ("eee", "ee"), ("ooo", "oh"), ("kiss", "ou"),
-    ("eylc", "blinkLeft"), ("eyrc", "blinkRight"), ("eyeu", "lookUp"), ("eyed", "lookDown"),
-    ("smlc", "happy"), ("sad", "sad"), ("fear", "surprised"),
-    ("jawd", "jawOpen"), ("jawl", "jawLeft"), ("jawr", "jawRight"),
-    ("lbru", "browOuterUpLeft"), ("rbru", "browOuterUpRight"), ("lbrd", "browDownLeft"),
-    ("rbrd", "browDownRight"), ("brfu", "browInnerUp"),
-    ("eywl", "eyeWideLeft"), ("eywr", "eyeWideRight"), ("eyls", "eyeSquintLeft"), ("eyrs", "eyeSquintRight"),
-    ("puff", "cheekPuff"), ("pout", "mouthPucker"), ("mclo", "mouthClose"), ("tngo", "tongueOut"),
+    ("aaa", "aa"),
+    ("eee", "ee"),
+    ("ooo", "oh"),
+    ("kiss", "ou"),
+    ("eylc", "blinkLeft"),
+    ("eyrc", "blinkRight"),
+    ("eyeu", "lookUp"),
+    ("eyed", "lookDown"),
+    ("smlc", "happy"),
+    ("sad", "sad"),
+    ("fear", "surprised"),
+    ("jawd", "jawOpen"),
+    ("jawl", "jawLeft"),
+    ("jawr", "jawRight"),
+    ("lbru", "browOuterUpLeft"),
+    ("rbru", "browOuterUpRight"),
+    ("lbrd", "browDownLeft"),
+    ("rbrd", "browDownRight"),
+    ("brfu", "browInnerUp"),
+    ("eywl", "eyeWideLeft"),
+    ("eywr", "eyeWideRight"),
+    ("eyls", "eyeSquintLeft"),
+    ("eyrs", "eyeSquintRight"),
+    ("puff", "cheekPuff"),
+    ("pout", "mouthPucker"),
+    ("mclo", "mouthClose"),
+    ("tngo", "tongueOut"),
 ];
 
 fn unity_position(p: Vec3) -> [f32; 3] {
@@ -92,7 +147,10 @@ fn unity_rotation(q: Quat) -> [f32; 4] {
 }
 
 fn msg(addr: &str, args: Vec<OscType>) -> OscPacket {
-    OscPacket::Message(OscMessage { addr: addr.to_string(), args })
+    OscPacket::Message(OscMessage {
+        addr: addr.to_string(),
+        args,
+    })
 }
 
 /// Map header bones and morphs once: (header index, rig index, Unity name) and
@@ -122,11 +180,22 @@ fn mapping(header: &v1::StreamHeader, rig: &Rig) -> Mapping {
 }
 
 /// The OSC bundle of one frame. `rotations` are in header order; the rig gives rest poses.
-fn frame_bundle(map: &Mapping, header: &v1::StreamHeader, rig: &Rig, rest: &[(Quat, Vec3)], time: f32, rotations: &[Quat], weights: &[f32]) -> OscPacket {
+fn frame_bundle(
+    map: &Mapping,
+    header: &v1::StreamHeader,
+    rig: &Rig,
+    rest: &[(Quat, Vec3)],
+    time: f32,
+    rotations: &[Quat],
+    weights: &[f32],
+) -> OscPacket {
     // Local rotations in rig order: header values where sent, rest elsewhere.
     let mut locals: Vec<Quat> = rig.bones.iter().map(|b| b.rest_rotation).collect();
     for (h, name) in header.bones.iter().enumerate() {
-        if let (Some(r), Some(slot)) = (rotations.get(h), rig.bone(name).and_then(|i| locals.get_mut(i))) {
+        if let (Some(r), Some(slot)) = (
+            rotations.get(h),
+            rig.bone(name).and_then(|i| locals.get_mut(i)),
+        ) {
             *slot = *r;
         }
     }
@@ -137,7 +206,10 @@ fn frame_bundle(map: &Mapping, header: &v1::StreamHeader, rig: &Rig, rest: &[(Qu
             _ => Quat::IDENTITY,
         }
     };
-    let mut content = vec![msg("/VMC/Ext/OK", vec![OscType::Int(1)]), msg("/VMC/Ext/T", vec![OscType::Float(time)])];
+    let mut content = vec![
+        msg("/VMC/Ext/OK", vec![OscType::Int(1)]),
+        msg("/VMC/Ext/T", vec![OscType::Float(time)]),
+    ];
     for &(_, bone, unity) in &map.bones {
         let parent = rig.bones.get(bone).and_then(|b| b.parent);
         let local = match parent {
@@ -155,17 +227,31 @@ fn frame_bundle(map: &Mapping, header: &v1::StreamHeader, rig: &Rig, rest: &[(Qu
             "/VMC/Ext/Bone/Pos",
             vec![
                 OscType::String(unity.to_string()),
-                OscType::Float(px), OscType::Float(py), OscType::Float(pz),
-                OscType::Float(qx), OscType::Float(qy), OscType::Float(qz), OscType::Float(qw),
+                OscType::Float(px),
+                OscType::Float(py),
+                OscType::Float(pz),
+                OscType::Float(qx),
+                OscType::Float(qy),
+                OscType::Float(qz),
+                OscType::Float(qw),
             ],
         ));
     }
     for &(h, name) in &map.morphs {
         let w = weights.get(h).copied().unwrap_or(0.0);
-        content.push(msg("/VMC/Ext/Blend/Val", vec![OscType::String(name.to_string()), OscType::Float(w)]));
+        content.push(msg(
+            "/VMC/Ext/Blend/Val",
+            vec![OscType::String(name.to_string()), OscType::Float(w)],
+        ));
     }
     content.push(msg("/VMC/Ext/Blend/Apply", vec![]));
-    OscPacket::Bundle(OscBundle { timetag: OscTime { seconds: 0, fractional: 1 }, content })
+    OscPacket::Bundle(OscBundle {
+        timetag: OscTime {
+            seconds: 0,
+            fractional: 1,
+        },
+        content,
+    })
 }
 
 pub fn run(args: VmcArgs) -> anyhow::Result<ExitCode> {
@@ -184,13 +270,30 @@ pub fn run(args: VmcArgs) -> anyhow::Result<ExitCode> {
 
 async fn bridge(args: VmcArgs, sigml: String) -> anyhow::Result<ExitCode> {
     let mut client = Client::connect(&args.server).await?;
-    let asset = client.rig(&args.avatar).await.with_context(|| format!("fetching the rig of {}", args.avatar))?;
+    let asset = client
+        .rig(&args.avatar)
+        .await
+        .with_context(|| format!("fetching the rig of {}", args.avatar))?;
     let rig = Rig::from_asset(&asset)?;
     let rest = rig.world(&[]);
-    let socket = tokio::net::UdpSocket::bind("127.0.0.1:0").await.context("opening a UDP socket")?;
-    socket.connect(args.target).await.with_context(|| format!("VMC target {}", args.target))?;
-    let mode = if args.burst { v1::Mode::Burst } else { v1::Mode::Paced };
-    let options = v1::StreamOptions { mode: mode as i32, fps: args.fps, speed: 1.0, ..Default::default() };
+    let socket = tokio::net::UdpSocket::bind("127.0.0.1:0")
+        .await
+        .context("opening a UDP socket")?;
+    socket
+        .connect(args.target)
+        .await
+        .with_context(|| format!("VMC target {}", args.target))?;
+    let mode = if args.burst {
+        v1::Mode::Burst
+    } else {
+        v1::Mode::Paced
+    };
+    let options = v1::StreamOptions {
+        mode: mode as i32,
+        fps: args.fps,
+        speed: 1.0,
+        ..Default::default()
+    };
     let mut events = client.stream(&args.avatar, &sigml, options).await?;
     let mut decoder = StreamDecoder::new();
     let mut map = None;
@@ -206,9 +309,20 @@ async fn bridge(args: VmcArgs, sigml: String) -> anyhow::Result<ExitCode> {
                 }
                 Decoded::Frame(f) => {
                     let Some((m, h)) = &map else { continue };
-                    let packet = frame_bundle(m, h, &rig, &rest, f.timeline as f32, &f.rotations, &f.weights);
+                    let packet = frame_bundle(
+                        m,
+                        h,
+                        &rig,
+                        &rest,
+                        f.timeline as f32,
+                        &f.rotations,
+                        &f.weights,
+                    );
                     let bytes = rosc::encoder::encode(&packet).context("encoding OSC")?;
-                    socket.send(&bytes).await.with_context(|| format!("sending to {}", args.target))?;
+                    socket
+                        .send(&bytes)
+                        .await
+                        .with_context(|| format!("sending to {}", args.target))?;
                     bundles += 1;
                     if args.burst {
                         // Loopback receivers drop datagrams that come faster than they read.
@@ -220,7 +334,10 @@ async fn bridge(args: VmcArgs, sigml: String) -> anyhow::Result<ExitCode> {
             }
         }
     }
-    println!("vmc: sent {bundles} bundles to {} ({bones_sent} bones, {morphs_sent} expressions per frame)", args.target);
+    println!(
+        "vmc: sent {bundles} bundles to {} ({bones_sent} bones, {morphs_sent} expressions per frame)",
+        args.target
+    );
     Ok(ExitCode::SUCCESS)
 }
 

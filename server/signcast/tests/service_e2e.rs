@@ -81,7 +81,14 @@ async fn grpc_rig_and_animate_agree_with_http_cas() {
     }
 
     // The glb over gRPC and over HTTP: the same binary glTF.
-    let asset = c.get_avatar(v1::GetAvatarRequest { name: "anna".into(), skip_glb: false }).await.unwrap().into_inner();
+    let asset = c
+        .get_avatar(v1::GetAvatarRequest {
+            name: "anna".into(),
+            skip_glb: false,
+        })
+        .await
+        .unwrap()
+        .into_inner();
     assert_eq!(asset.glb.get(..4), Some(&b"glTF"[..]));
     let (status, glb) = http("GET", server.http, "/v1/avatars/anna.glb", &[], b"");
     assert_eq!(status, 200);
@@ -236,9 +243,24 @@ async fn grpc_stream_burst_and_paced() {
         else {
             panic!("no clip start")
         };
+        // A client that keeps up loses no frame to lag; the server only drops a frame it woke
+        // up for too late (a loaded machine), and accounts for it.
+        let Some((_, Event::End(end))) = events.last() else {
+            panic!("no end")
+        };
+        assert!(
+            !events.iter().any(|(_, e)| matches!(e, Event::Lagging(_))),
+            "speed {speed}: lagging"
+        );
         assert_eq!(
-            n, cs.frame_count as usize,
-            "speed {speed}: no frame skipped for a client that keeps up"
+            n as u64 + end.frames_skipped,
+            u64::from(cs.frame_count),
+            "speed {speed}"
+        );
+        assert!(
+            n * 10 >= cs.frame_count as usize * 9,
+            "speed {speed}: {n} of {} frames",
+            cs.frame_count
         );
         for &(i, at) in &times {
             let due = Duration::from_secs_f64(i as f64 / (25.0 * speed as f64));

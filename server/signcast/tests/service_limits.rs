@@ -183,9 +183,9 @@ async fn bad_inputs_get_their_status_and_the_server_stays_healthy() {
         let e = v1::Error::decode(status.details()).unwrap();
         assert_eq!(e.code, detail);
     }
+    // Render (filled by the renderer) shares the avatar lookup.
     let status = c.render(v1::RenderRequest::default()).await.err().unwrap();
-    assert_eq!(status.code(), tonic::Code::Unimplemented);
-    assert!(status.message().contains("renderer"));
+    assert_eq!(status.code(), tonic::Code::NotFound);
     assert_healthy(&server);
 
     // Too many streams: two slots, both taken by long paced streams.

@@ -79,9 +79,14 @@ fn vmc_bundles_parse_in_python_osc() {
         println!("SIGNCAST_REFERENCE not set: skipping the VMC bridge test");
         return;
     };
-    let has_osc = Command::new("python3").args(["-c", "import pythonosc"]).status().is_ok_and(|s| s.success());
+    let has_osc = Command::new("python3")
+        .args(["-c", "import pythonosc"])
+        .status()
+        .is_ok_and(|s| s.success());
     if !has_osc {
-        println!("python3 with python-osc (pip install python-osc) not available: skipping the VMC bridge test");
+        println!(
+            "python3 with python-osc (pip install python-osc) not available: skipping the VMC bridge test"
+        );
         return;
     }
     let dir = std::env::temp_dir().join(format!("signcast-vmc-{}", std::process::id()));
@@ -93,17 +98,37 @@ fn vmc_bundles_parse_in_python_osc() {
     let bin = env!("CARGO_BIN_EXE_signcast");
     let mut server = Kill(
         Command::new(bin)
-            .args(["serve", "--http", "127.0.0.1:0", "--grpc", "127.0.0.1:0", "--avatars"])
+            .args([
+                "serve",
+                "--http",
+                "127.0.0.1:0",
+                "--grpc",
+                "127.0.0.1:0",
+                "--avatars",
+            ])
             .arg(&dir)
             .stdout(Stdio::piped())
             .spawn()
             .unwrap(),
     );
     let mut line = String::new();
-    BufReader::new(server.0.stdout.as_mut().unwrap()).read_line(&mut line).unwrap();
-    let grpc = line.split_whitespace().find_map(|w| w.strip_prefix("grpc=")).expect("server address line").to_string();
+    BufReader::new(server.0.stdout.as_mut().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let grpc = line
+        .split_whitespace()
+        .find_map(|w| w.strip_prefix("grpc="))
+        .expect("server address line")
+        .to_string();
 
-    let mut receiver = Kill(Command::new("python3").arg("-c").arg(RECEIVER).stdout(Stdio::piped()).spawn().unwrap());
+    let mut receiver = Kill(
+        Command::new("python3")
+            .arg("-c")
+            .arg(RECEIVER)
+            .stdout(Stdio::piped())
+            .spawn()
+            .unwrap(),
+    );
     let mut out = BufReader::new(receiver.0.stdout.take().unwrap());
     let mut port = String::new();
     out.read_line(&mut port).unwrap();
@@ -111,31 +136,76 @@ fn vmc_bundles_parse_in_python_osc() {
     let sigml = dir.join("sign.sigml");
     std::fs::write(&sigml, "<sigml><hns_sign gloss=\"HELLO\"><hamnosys_manual><hamflathand/><hamextfingeru/><hampalml/><hamshoulders/><hammoveo/></hamnosys_manual></hns_sign></sigml>").unwrap();
     let vmc = Command::new(bin)
-        .args(["vmc", "--burst", "--server", &format!("http://{grpc}"), "--avatar", "anna", "--target"])
+        .args([
+            "vmc",
+            "--burst",
+            "--server",
+            &format!("http://{grpc}"),
+            "--avatar",
+            "anna",
+            "--target",
+        ])
         .arg(format!("127.0.0.1:{}", port.trim()))
         .arg(&sigml)
         .output()
         .unwrap();
-    assert!(vmc.status.success(), "vmc failed: {}", String::from_utf8_lossy(&vmc.stderr));
+    assert!(
+        vmc.status.success(),
+        "vmc failed: {}",
+        String::from_utf8_lossy(&vmc.stderr)
+    );
     let said = String::from_utf8(vmc.stdout).unwrap();
-    let sent: u64 = said.split_whitespace().nth(2).and_then(|n| n.parse().ok()).expect("vmc: sent N bundles");
+    let sent: u64 = said
+        .split_whitespace()
+        .nth(2)
+        .and_then(|n| n.parse().ok())
+        .expect("vmc: sent N bundles");
 
     let mut report = String::new();
     out.read_to_string(&mut report).unwrap();
     let r: serde_json::Value = serde_json::from_str(report.trim()).unwrap();
     assert!(sent > 10, "{said}");
     assert_eq!(r["not_bundles"], 0, "every datagram is a bundle");
-    assert_eq!(r["bundles"].as_u64().unwrap(), sent, "one bundle per frame, none lost on loopback: {said}");
-    assert_eq!(r["orders_ok"], true, "OK, T first; Blend/Apply last; bones present");
-    assert!(r["max_norm_error"].as_f64().unwrap() < 1e-4, "unit rotations: {}", r["max_norm_error"]);
+    assert_eq!(
+        r["bundles"].as_u64().unwrap(),
+        sent,
+        "one bundle per frame, none lost on loopback: {said}"
+    );
+    assert_eq!(
+        r["orders_ok"], true,
+        "OK, T first; Blend/Apply last; bones present"
+    );
+    assert!(
+        r["max_norm_error"].as_f64().unwrap() < 1e-4,
+        "unit rotations: {}",
+        r["max_norm_error"]
+    );
     let valid: Vec<&str> = HUMAN_BODY_BONES.split_whitespace().collect();
-    let bones: Vec<&str> = r["bones"].as_array().unwrap().iter().map(|b| b.as_str().unwrap()).collect();
+    let bones: Vec<&str> = r["bones"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b.as_str().unwrap())
+        .collect();
     assert!(bones.len() >= 20, "bones {bones:?}");
     for b in &bones {
         assert!(valid.contains(b), "{b} is not a HumanBodyBones name");
     }
     assert!(bones.contains(&"RightHand") && bones.contains(&"Hips"));
-    let times: Vec<f64> = r["times"].as_array().unwrap().iter().map(|t| t.as_f64().unwrap()).collect();
-    assert!(times.windows(2).all(|w| w[1] > w[0]), "frame times increase");
-    println!("python-osc received {} bundles, {} bones, expressions {:?}", sent, bones.len(), r["blend"]);
+    let times: Vec<f64> = r["times"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t.as_f64().unwrap())
+        .collect();
+    assert!(
+        times.windows(2).all(|w| w[1] > w[0]),
+        "frame times increase"
+    );
+    println!(
+        "python-osc received {} bundles, {} bones, expressions {:?}",
+        sent,
+        bones.len(),
+        r["blend"]
+    );
 }

@@ -130,7 +130,7 @@ pub fn animate(avatar: &AvatarEntry, sigml: &[u8], limits: &Limits) -> Result<Cl
         });
     }
     let clip = conform(synthesis.clip, avatar);
-    if !(clip.duration <= limits.max_clip_seconds) {
+    if clip.duration.is_nan() || clip.duration > limits.max_clip_seconds {
         return Err(AnimateError::TooLong {
             seconds: clip.duration,
             limit: limits.max_clip_seconds,

@@ -51,6 +51,14 @@ pub struct ServeArgs {
         hide_env_values = true
     )]
     pub admin_keys: Vec<String>,
+    /// Threads rendering video (POST /v1/render, Render), each with its own GPU context
+    /// [default: 1].
+    #[arg(long, env = "SIGNCAST_RENDER_WORKERS")]
+    pub render_workers: Option<usize>,
+    /// Renders that may wait for a worker; more are refused with 429 / RESOURCE_EXHAUSTED
+    /// [default: 4].
+    #[arg(long, env = "SIGNCAST_RENDER_QUEUE")]
+    pub render_queue: Option<usize>,
 }
 
 /// The TOML file: the same settings as the flags.
@@ -67,6 +75,8 @@ struct FileConfig {
     request_timeout: Option<f64>,
     shutdown_grace: Option<f64>,
     admin_keys: Option<Vec<String>>,
+    render_workers: Option<usize>,
+    render_queue: Option<usize>,
 }
 
 /// Limits that keep one request from hurting the others.
@@ -100,6 +110,8 @@ pub struct Config {
     pub limits: Limits,
     pub shutdown_grace: Duration,
     pub admin_keys: Vec<String>,
+    pub render_workers: usize,
+    pub render_queue: usize,
 }
 
 impl Config {
@@ -177,6 +189,12 @@ impl Config {
                 Duration::from_secs(10),
             )?,
             admin_keys,
+            render_workers: args
+                .render_workers
+                .or(file.render_workers)
+                .unwrap_or(1)
+                .max(1),
+            render_queue: args.render_queue.or(file.render_queue).unwrap_or(4),
         })
     }
 }

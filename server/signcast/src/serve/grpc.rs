@@ -168,15 +168,16 @@ impl Signcast for Service {
 
     async fn render(
         &self,
-        _: Request<v1::RenderRequest>,
+        req: Request<v1::RenderRequest>,
     ) -> Result<Response<RenderStream>, Status> {
+        let r = super::render::grpc(&self.app, req.into_inner()).await;
         self.record(
             "Render",
-            Err(ApiError::new(
-                Kind::Unimplemented,
-                "unimplemented",
-                "Render is not available yet: the renderer (signcast-render) has not landed; use Animate or Stream",
-            )),
+            r.map(|rx| {
+                let chunks: RenderStream =
+                    Box::pin(ReceiverStream::new(rx).map(|c| c.map_err(|e| e.to_status())));
+                Response::new(chunks)
+            }),
         )
     }
 }

@@ -167,12 +167,13 @@ async fn get_avatar(
     .into_response())
 }
 
-async fn render() -> ApiError {
-    ApiError::new(
-        Kind::Unimplemented,
-        "unimplemented",
-        "rendering is not available yet: the renderer (signcast-render) has not landed; use /v1/animate or /v1/stream",
-    )
+/// `POST /v1/render`: see [`super::render::http`].
+async fn render(
+    State(app): State<App>,
+    body: Result<Json<super::render::RenderBody>, JsonRejection>,
+) -> Result<Response, ApiError> {
+    let Json(body) = body.map_err(json_error)?;
+    super::render::http(&app, body).await
 }
 
 async fn ready(State(app): State<App>) -> Response {

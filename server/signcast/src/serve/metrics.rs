@@ -29,10 +29,13 @@ impl Histogram {
 
     pub fn observe(&self, seconds: f64) {
         let seconds = seconds.max(0.0);
-        if let Some(i) = self.bounds.iter().position(|&b| seconds <= b) {
-            if let Some(c) = self.counts.get(i) {
-                c.fetch_add(1, Ordering::Relaxed);
-            }
+        if let Some(c) = self
+            .bounds
+            .iter()
+            .position(|&b| seconds <= b)
+            .and_then(|i| self.counts.get(i))
+        {
+            c.fetch_add(1, Ordering::Relaxed);
         }
         self.count.fetch_add(1, Ordering::Relaxed);
         self.sum_us

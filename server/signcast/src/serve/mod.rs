@@ -13,6 +13,7 @@ pub mod grpc;
 pub mod http;
 pub mod metrics;
 pub mod registry;
+pub mod render;
 pub mod session;
 pub mod streaming;
 pub mod websocket;
@@ -44,6 +45,8 @@ pub struct AppState {
     pub streams: Arc<Semaphore>,
     pub phase: watch::Receiver<Phase>,
     pub admin_keys: Vec<String>,
+    /// Offline renders (MP4, PNG frames) on their own threads.
+    pub renders: render::RenderPool,
 }
 
 pub type App = Arc<AppState>;
@@ -91,6 +94,8 @@ async fn serve(config: Config) -> anyhow::Result<()> {
         streams: Arc::new(Semaphore::new(config.limits.max_streams)),
         phase: phase_rx.clone(),
         admin_keys: config.admin_keys.clone(),
+        renders: render::RenderPool::new(config.render_workers, config.render_queue)
+            .context("starting the render workers")?,
     });
 
     let http_listener = TcpListener::bind(config.http)

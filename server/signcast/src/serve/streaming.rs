@@ -479,9 +479,7 @@ impl Task {
     /// Paced: the frame now due, offered without waiting. Returns a reason to end the stream.
     fn paced_step(&mut self) -> Option<v1::end::Reason> {
         let now = Instant::now();
-        let Some(p) = self.playing.as_mut() else {
-            return None;
-        };
+        let p = self.playing.as_mut()?;
         if p.next >= p.plan.frame_count {
             self.end_clip();
             return None;
@@ -500,9 +498,7 @@ impl Task {
         let t = p.plan.time(index);
         p.next = index + 1;
         self.marks_until(t, false);
-        let Some(p) = self.playing.as_mut() else {
-            return None;
-        };
+        let p = self.playing.as_mut()?;
         let key = !p.key_sent;
         let frame = p.plan.frame(p.clip_no, index, key, &mut self.pose);
         let clip_no = p.clip_no;
@@ -697,27 +693,53 @@ mod tests {
     fn clip(seconds: f32) -> Arc<Clip> {
         Arc::new(Clip {
             bones: vec![
-                BoneTrack { bone: "ROOT".into(), rest_translation: Vec3::ZERO, rotation: Curve::constant(Quat::IDENTITY) },
+                BoneTrack {
+                    bone: "ROOT".into(),
+                    rest_translation: Vec3::ZERO,
+                    rotation: Curve::constant(Quat::IDENTITY),
+                },
                 BoneTrack {
                     bone: "RWRI".into(),
                     rest_translation: Vec3::Y,
-                    rotation: Curve::new(vec![0.0, seconds], vec![Quat::IDENTITY, Quat::from_rotation_x(1.0)]).unwrap(),
+                    rotation: Curve::new(
+                        vec![0.0, seconds],
+                        vec![Quat::IDENTITY, Quat::from_rotation_x(1.0)],
+                    )
+                    .unwrap(),
                 },
             ],
             morphs: Vec::new(),
             signs: vec![
-                SignSpan { gloss: "a".into(), start: 0.0, end: seconds / 2.0 },
-                SignSpan { gloss: "b".into(), start: seconds / 2.0, end: seconds },
+                SignSpan {
+                    gloss: "a".into(),
+                    start: 0.0,
+                    end: seconds / 2.0,
+                },
+                SignSpan {
+                    gloss: "b".into(),
+                    start: seconds / 2.0,
+                    end: seconds,
+                },
             ],
             duration: seconds,
         })
     }
 
-    fn spec(mode: v1::Mode, on_lag: v1::LagPolicy, clips: Vec<Arc<Clip>>) -> (Spec, watch::Sender<Phase>, Arc<Metrics>) {
+    fn spec(
+        mode: v1::Mode,
+        on_lag: v1::LagPolicy,
+        clips: Vec<Arc<Clip>>,
+    ) -> (Spec, watch::Sender<Phase>, Arc<Metrics>) {
         let metrics = Arc::new(Metrics::default());
         let (phase_tx, phase) = watch::channel(Phase::Running);
         let permit = Arc::new(Semaphore::new(1)).try_acquire_owned().unwrap();
-        let options = Options { mode, fps: 25.0, speed: 1.0, on_lag, batch: 10 };
+        let options = Options {
+            mode,
+            fps: 25.0,
+            speed: 1.0,
+            on_lag,
+            batch: 10,
+        };
         let spec = Spec {
             header: v1::StreamHeader::default(),
             options,
@@ -740,7 +762,11 @@ mod tests {
 
     #[tokio::test]
     async fn burst_sends_every_frame_with_marks_in_order() {
-        let (spec, _phase, metrics) = spec(v1::Mode::Burst, v1::LagPolicy::Skip, vec![clip(1.0), clip(0.4)]);
+        let (spec, _phase, metrics) = spec(
+            v1::Mode::Burst,
+            v1::LagPolicy::Skip,
+            vec![clip(1.0), clip(0.4)],
+        );
         let events = all(spawn(spec, None)).await;
         let mut frames = Vec::new();
         let mut marks = Vec::new();
@@ -748,13 +774,19 @@ mod tests {
         for e in &events {
             match e {
                 Event::ClipStart(_) => clips += 1,
-                Event::Frames(b) => frames.extend(b.frames.iter().map(|f| (f.clip, f.index, f.key, f.rotations.len()))),
+                Event::Frames(b) => frames.extend(
+                    b.frames
+                        .iter()
+                        .map(|f| (f.clip, f.index, f.key, f.rotations.len())),
+                ),
                 Event::Sign(m) => marks.push((m.clip, m.kind, m.sign, frames.len())),
                 _ => {}
             }
         }
         assert!(matches!(events.first(), Some(Event::Header(_))));
-        assert!(matches!(events.last(), Some(Event::End(e)) if e.reason == v1::end::Reason::Completed as i32 && e.frames_sent == 35));
+        assert!(
+            matches!(events.last(), Some(Event::End(e)) if e.reason == v1::end::Reason::Completed as i32 && e.frames_sent == 35)
+        );
         assert_eq!(clips, 2);
         assert_eq!(frames.len(), 25 + 10);
         // Every clip starts with a key frame of all bones, then only the moving one.
@@ -762,9 +794,19 @@ mod tests {
         assert_eq!(frames[1], (0, 1, false, 1));
         assert_eq!(frames[25], (1, 0, true, 2));
         // Sign b of clip 0 starts just before frame 13 (t = 0.52 ≥ 0.5) is sent.
-        let (s, e) = (v1::sign_mark::Kind::Start as i32, v1::sign_mark::Kind::End as i32);
-        assert_eq!(&marks[..4], &[(0, s, 0, 0), (0, e, 0, 13), (0, s, 1, 13), (0, e, 1, 25)]);
-        assert_eq!(metrics.active_streams.load(Ordering::Relaxed), 0, "the slot is released");
+        let (s, e) = (
+            v1::sign_mark::Kind::Start as i32,
+            v1::sign_mark::Kind::End as i32,
+        );
+        assert_eq!(
+            &marks[..4],
+            &[(0, s, 0, 0), (0, e, 0, 13), (0, s, 1, 13), (0, e, 1, 25)]
+        );
+        assert_eq!(
+            metrics.active_streams.load(Ordering::Relaxed),
+            0,
+            "the slot is released"
+        );
     }
 
     #[tokio::test]
@@ -777,10 +819,21 @@ mod tests {
         while let Some(ev) = rx.recv().await {
             events.push(ev.event.unwrap());
         }
-        let frames: usize = events.iter().map(|e| if let Event::Frames(b) = e { b.frames.len() } else { 0 }).sum();
+        let frames: usize = events
+            .iter()
+            .map(|e| {
+                if let Event::Frames(b) = e {
+                    b.frames.len()
+                } else {
+                    0
+                }
+            })
+            .sum();
         assert!(frames < PACED_QUEUE, "{frames} frames queued");
         assert!(events.iter().any(|e| matches!(e, Event::Lagging(_))));
-        let Some(Event::End(end)) = events.last() else { panic!("{events:?}") };
+        let Some(Event::End(end)) = events.last() else {
+            panic!("{events:?}")
+        };
         assert_eq!(end.reason, v1::end::Reason::Lagging as i32);
         assert!(end.frames_skipped > 0);
         assert_eq!(metrics.lag_events.load(Ordering::Relaxed), 1);
@@ -798,14 +851,31 @@ mod tests {
             }
             v
         };
-        let indices: Vec<u32> =
-            events.iter().filter_map(|e| if let Event::Frames(b) = e { Some(b.frames[0].index) } else { None }).collect();
-        let lag = events.iter().position(|e| matches!(e, Event::Lagging(_))).unwrap();
+        let indices: Vec<u32> = events
+            .iter()
+            .filter_map(|e| {
+                if let Event::Frames(b) = e {
+                    Some(b.frames[0].index)
+                } else {
+                    None
+                }
+            })
+            .collect();
+        let lag = events
+            .iter()
+            .position(|e| matches!(e, Event::Lagging(_)))
+            .unwrap();
         // Frames resume after the lagging event, skipping the ones that were due meanwhile.
         assert!(indices.windows(2).any(|w| w[1] > w[0] + 1), "{indices:?}");
         assert_eq!(indices.last(), Some(&39));
-        assert!(events[lag + 1..].iter().any(|e| matches!(e, Event::Frames(_))));
-        let Some(Event::End(end)) = events.last() else { panic!() };
+        assert!(
+            events[lag + 1..]
+                .iter()
+                .any(|e| matches!(e, Event::Frames(_)))
+        );
+        let Some(Event::End(end)) = events.last() else {
+            panic!()
+        };
         assert_eq!(end.reason, v1::end::Reason::Completed as i32);
         assert_eq!(end.frames_sent + end.frames_skipped, 40);
     }
@@ -816,16 +886,44 @@ mod tests {
         let rx = spawn(spec, None);
         tokio::time::sleep(Duration::from_millis(100)).await;
         phase.send(Phase::Stop).unwrap();
-        let events = tokio::time::timeout(Duration::from_secs(2), all(rx)).await.unwrap();
-        let Some(Event::End(end)) = events.last() else { panic!() };
+        let events = tokio::time::timeout(Duration::from_secs(2), all(rx))
+            .await
+            .unwrap();
+        let Some(Event::End(end)) = events.last() else {
+            panic!()
+        };
         assert_eq!(end.reason, v1::end::Reason::Shutdown as i32);
     }
 
     #[test]
     fn options_are_checked() {
-        assert!(Options::from_proto(Some(&v1::StreamOptions { fps: 0.0, ..Default::default() })).is_ok_and(|o| o.fps == 25.0));
-        assert!(Options::from_proto(Some(&v1::StreamOptions { fps: 1000.0, ..Default::default() })).is_err());
-        assert!(Options::from_proto(Some(&v1::StreamOptions { speed: -1.0, ..Default::default() })).is_err());
-        assert!(Options::from_proto(Some(&v1::StreamOptions { mode: 7, ..Default::default() })).is_err());
+        assert!(
+            Options::from_proto(Some(&v1::StreamOptions {
+                fps: 0.0,
+                ..Default::default()
+            }))
+            .is_ok_and(|o| o.fps == 25.0)
+        );
+        assert!(
+            Options::from_proto(Some(&v1::StreamOptions {
+                fps: 1000.0,
+                ..Default::default()
+            }))
+            .is_err()
+        );
+        assert!(
+            Options::from_proto(Some(&v1::StreamOptions {
+                speed: -1.0,
+                ..Default::default()
+            }))
+            .is_err()
+        );
+        assert!(
+            Options::from_proto(Some(&v1::StreamOptions {
+                mode: 7,
+                ..Default::default()
+            }))
+            .is_err()
+        );
     }
 }
