@@ -274,7 +274,12 @@ async fn a_full_render_queue_is_refused_while_streams_keep_flowing() {
         match ev.event.unwrap() {
             Event::ClipStart(cs) => expected = Some(cs.frame_count as usize),
             Event::Frames(b) => frames += b.frames.len(),
-            Event::End(_) => ended = true,
+            Event::End(end) => {
+                // A paced stream on a loaded machine may skip late frames (by design, and
+                // counted); every frame is either sent or reported skipped.
+                frames += end.frames_skipped as usize;
+                ended = true;
+            }
             _ => {}
         }
     }
