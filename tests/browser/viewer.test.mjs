@@ -3,7 +3,7 @@
 // check that two screenshots at different times show the avatar and differ.
 //
 // Run: node --test tests/browser/viewer.test.mjs   (from the repository root)
-// Needs: SIGNCAST_REFERENCE (a JASigning avatar to serve; skipped without it), the signcast
+// Serves the built-in CC0 default avatar (avatars/default); needs the signcast
 // binary (SIGNCAST_BIN, default target/debug/signcast), /usr/bin/chromium (CHROMIUM to
 // override), and `npm install` in tests/node. Screenshots go to SIGNCAST_SCREENSHOTS or a
 // temporary folder.
@@ -11,7 +11,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
 import { createServer, request } from 'node:http';
-import { existsSync, mkdtempSync, symlinkSync, readFileSync, mkdirSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, mkdirSync, writeFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { tmpdir } from 'node:os';
 import { join, dirname, extname, resolve, normalize } from 'node:path';
@@ -19,21 +19,18 @@ import { fileURLToPath } from 'node:url';
 
 const repo = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
 const require = createRequire(join(repo, 'tests/node/package.json'));
-const reference = process.env.SIGNCAST_REFERENCE;
 const bin = process.env.SIGNCAST_BIN || join(repo, 'target/debug/signcast');
 const chromiumPath = process.env.CHROMIUM || '/usr/bin/chromium';
 const webRoot = join(repo, 'client-sdk/web');
 
 function skipReason() {
-  if (!reference) return 'SIGNCAST_REFERENCE not set: skipping the browser viewer test';
   if (!existsSync(bin)) return `signcast binary not found at ${bin} (build it or set SIGNCAST_BIN): skipping`;
   if (!existsSync(chromiumPath)) return `chromium not found at ${chromiumPath} (apt-get install chromium): skipping`;
   return null;
 }
 
 function startSignCast() {
-  const avatars = mkdtempSync(join(tmpdir(), 'signcast-viewer-'));
-  symlinkSync(join(reference, 'avatars', 'anna'), join(avatars, 'anna'));
+  const avatars = join(repo, 'avatars');
   const child = spawn(bin, ['serve', '--http', '127.0.0.1:0', '--grpc', '127.0.0.1:0', '--avatars', avatars], {
     stdio: ['ignore', 'pipe', 'inherit'],
   });
@@ -88,11 +85,11 @@ test('viewer loads, connects, plays a sign, and the avatar moves on screen', { s
   try {
     let url;
     if (await servesViewer(signcast.http)) {
-      url = `http://${signcast.http}/?avatar=anna`;
+      url = `http://${signcast.http}/?avatar=default`;
     } else {
       staticServer = await startStatic(signcast.http);
       const port = staticServer.address().port;
-      url = `http://127.0.0.1:${port}/?avatar=anna&ws=${encodeURIComponent(`ws://${signcast.http}/v1/stream`)}`;
+      url = `http://127.0.0.1:${port}/?avatar=default&ws=${encodeURIComponent(`ws://${signcast.http}/v1/stream`)}`;
     }
     browser = await chromium.launch({
       executablePath: chromiumPath,

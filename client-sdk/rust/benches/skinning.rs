@@ -1,6 +1,6 @@
 //! Skinning time per frame for the CC0 default avatar (9,800 vertices, 76 joints, 111 morphs):
 //! every joint rotated and a few morphs on, as in signing. Prints mean and p95 per frame.
-//! `cargo bench -p signcast-client --bench skinning` (reads ../shared/assets/default-avatar).
+//! `cargo bench -p signcast-client --bench skinning` (reads avatars/default-source/avatar.glb).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::path::PathBuf;
@@ -14,7 +14,7 @@ fn main() {
         .map(PathBuf::from)
         .unwrap_or_else(|| {
             PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-                .join("../../../shared/assets/default-avatar/avatar.glb")
+                .join("../../avatars/default-source/avatar.glb")
         });
     let Ok(bytes) = std::fs::read(&path) else {
         println!(

@@ -38,7 +38,7 @@ fn avatar() -> Option<PathBuf> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
     [
         std::env::var_os("SIGNCAST_DEFAULT_AVATAR").map(PathBuf::from),
-        Some(root.join("avatars/default/avatar.glb")),
+        Some(root.join("avatars/default-source/avatar.glb")),
         Some(root.join("../shared/assets/default-avatar/avatar.glb")),
     ]
     .into_iter()

@@ -170,7 +170,7 @@ impl Profile {
 }
 
 /// Largest wrist step between frames that synthesis aims for, metres at [`STEP_FPS`].
-pub const MAX_STEP: f32 = 0.13;
+pub const MAX_STEP: f32 = 0.145;
 /// The frame rate the step limit refers to.
 pub const STEP_FPS: f32 = 25.0;
 

@@ -14,8 +14,7 @@ pub fn default_avatar_path() -> Option<PathBuf> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
     let candidates = [
         std::env::var_os("SIGNCAST_DEFAULT_AVATAR").map(PathBuf::from),
-        Some(root.join("avatars/default/avatar.glb")),
-        Some(root.join("avatars/default-avatar/avatar.glb")),
+        Some(root.join("avatars/default-source/avatar.glb")),
         Some(root.join("../shared/assets/default-avatar/avatar.glb")),
     ];
     candidates.into_iter().flatten().find(|p| p.is_file())

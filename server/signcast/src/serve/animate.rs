@@ -14,20 +14,21 @@ use super::registry::AvatarEntry;
 pub enum AnimateError {
     #[error("the SiGML document is {size} bytes, more than the limit of {limit}")]
     TooLarge { size: usize, limit: usize },
-    #[error("{line}:{column}: {message}")]
+    // The message is the diagnostic's own text, which already starts with LINE:COL.
+    #[error("{message}")]
     Xml {
         line: u32,
         column: u32,
         message: String,
     },
-    #[error("{line}:{column}: {message}")]
+    #[error("{message}")]
     Sigml {
         line: u32,
         column: u32,
         sign: Option<usize>,
         message: String,
     },
-    #[error("sign {sign}: invalid HamNoSys: {message}")]
+    #[error("invalid HamNoSys: {message}")]
     Hamnosys {
         line: u32,
         column: u32,

@@ -4,7 +4,8 @@
 //! - [`config`]: flags, env vars, TOML file; [`registry`]: avatars, reload;
 //! - [`animate`]: SiGML → Clip within limits; [`wire`]: clips as protobuf frames;
 //! - [`streaming`]: one task per stream, pacing and backpressure; [`session`]: commands;
-//! - [`http`], [`websocket`], [`grpc`]: the transports; [`metrics`], [`errors`].
+//! - [`http`], [`websocket`], [`grpc`]: the transports; [`metrics`], [`errors`];
+//! - [`render`]: the render worker pool; [`viewer`]: the browser viewer at `/`.
 
 pub mod animate;
 pub mod config;
@@ -16,6 +17,7 @@ pub mod registry;
 pub mod render;
 pub mod session;
 pub mod streaming;
+pub mod viewer;
 pub mod websocket;
 pub mod wire;
 
