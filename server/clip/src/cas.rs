@@ -50,7 +50,11 @@ pub fn from_json(text: &str) -> Result<Vec<CasSign>, serde_json::Error> {
 
 /// Write `clip` sampled at `fps` as CAS JSON.
 pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
-    let fps = if fps.is_finite() && fps > 0.0 { fps } else { 25.0 };
+    let fps = if fps.is_finite() && fps > 0.0 {
+        fps
+    } else {
+        25.0
+    };
     let count = clip.frame_count(fps);
     let mut frames = clip.frames(fps);
     let mut pose = Pose::default();
@@ -84,7 +88,11 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
     let mut frame_index = 0usize;
     let mut text = String::with_capacity(8 * 1024);
     for sign in 0..sign_count {
-        let first = if sign == 0 { 0 } else { starts[sign].max(frame_index) };
+        let first = if sign == 0 {
+            0
+        } else {
+            starts[sign].max(frame_index)
+        };
         let end = if sign + 1 < sign_count {
             starts[sign + 1].max(first)
         } else {
@@ -230,7 +238,10 @@ impl Digits {
 }
 
 fn itoa_u64(mut v: u64) -> Digits {
-    let mut d = Digits { buf: [0; 20], start: 20 };
+    let mut d = Digits {
+        buf: [0; 20],
+        start: 20,
+    };
     loop {
         d.start -= 1;
         d.buf[d.start] = b'0' + (v % 10) as u8;
@@ -291,20 +302,34 @@ mod tests {
                 BoneTrack {
                     bone: "SPI2".into(),
                     rest_translation: Vec3::new(0.15113, 0.0, 0.0),
-                    rotation: Curve::new(vec![0.0, 1.0], vec![Quat::IDENTITY, Quat::from_rotation_x(0.5)])
-                        .unwrap(),
+                    rotation: Curve::new(
+                        vec![0.0, 1.0],
+                        vec![Quat::IDENTITY, Quat::from_rotation_x(0.5)],
+                    )
+                    .unwrap(),
                 },
             ],
             morphs: vec![
-                MorphTrack { morph: "aaa".into(), weight: Curve::constant(0.0) },
+                MorphTrack {
+                    morph: "aaa".into(),
+                    weight: Curve::constant(0.0),
+                },
                 MorphTrack {
                     morph: "jawdrop".into(),
                     weight: Curve::new(vec![0.5, 0.6], vec![0.0, 0.8]).unwrap(),
                 },
             ],
             signs: vec![
-                SignSpan { gloss: "zero \"0\"".into(), start: 0.0, end: 0.6 },
-                SignSpan { gloss: "one".into(), start: 0.6, end: 1.2 },
+                SignSpan {
+                    gloss: "zero \"0\"".into(),
+                    start: 0.0,
+                    end: 0.6,
+                },
+                SignSpan {
+                    gloss: "one".into(),
+                    start: 0.6,
+                    end: 1.2,
+                },
             ],
             duration: 1.2,
         };
@@ -315,15 +340,26 @@ mod tests {
         assert_eq!(signs[1].base_frame_index, 15);
         assert_eq!(signs[1].frames.len(), 15);
         assert_eq!(signs[1].frames[0].time, 600.0);
-        assert!(signs.iter().flat_map(|s| &s.frames).all(|f| f.duration == 40.0));
+        assert!(
+            signs
+                .iter()
+                .flat_map(|s| &s.frames)
+                .all(|f| f.duration == 40.0)
+        );
         let first = &signs[0].frames[0];
         assert_eq!(first.morphs.len(), 2, "first frame lists every morph");
-        assert_eq!(first.morphs[1].id4cc, "jawd", "names are cut to 4 characters");
+        assert_eq!(
+            first.morphs[1].id4cc, "jawd",
+            "names are cut to 4 characters"
+        );
         // 90° about Z, rounded to 5 decimals as Animgen writes it.
         let half = (std::f64::consts::FRAC_1_SQRT_2 * 1e5).round() / 1e5;
         assert_eq!(first.bones[0].rot, [0.0, 0.0, half, half]);
         assert_eq!(first.bones[1].trans, [0.15113, 0.0, 0.0]);
-        assert!(signs[0].frames[1].morphs.is_empty(), "zero morphs are left out later");
+        assert!(
+            signs[0].frames[1].morphs.is_empty(),
+            "zero morphs are left out later"
+        );
         let late = &signs[1].frames[5];
         assert_eq!(late.morphs.len(), 1);
         assert_eq!(late.morphs[0].amount, 0.8);

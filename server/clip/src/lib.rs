@@ -33,7 +33,9 @@ use glam::{Quat, Vec3};
 /// Errors in building a clip from keys.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum ClipError {
-    #[error("a curve needs as many key values as key times, at least one (got {times} times, {values} values)")]
+    #[error(
+        "a curve needs as many key values as key times, at least one (got {times} times, {values} values)"
+    )]
     KeyCount { times: usize, values: usize },
     #[error("curve key {index}: key times must be finite and strictly increasing")]
     KeyOrder { index: usize },
@@ -105,7 +107,11 @@ impl Clip {
     /// one frame, so that an empty clip still shows its pose.
     pub fn frame_count(&self, fps: f32) -> usize {
         let n = (self.duration * fps - 1e-3).ceil();
-        if n.is_finite() && n >= 1.0 { n as usize } else { 1 }
+        if n.is_finite() && n >= 1.0 {
+            n as usize
+        } else {
+            1
+        }
     }
 
     /// The pose at time `t` seconds.
@@ -165,7 +171,11 @@ pub struct Frames<'a> {
 
 impl<'a> Frames<'a> {
     fn new(clip: &'a Clip, fps: f32) -> Self {
-        let fps = if fps.is_finite() && fps > 0.0 { fps } else { 25.0 };
+        let fps = if fps.is_finite() && fps > 0.0 {
+            fps
+        } else {
+            25.0
+        };
         Self {
             clip,
             fps,
@@ -249,8 +259,16 @@ mod tests {
                 weight: Curve::new(vec![0.6, 0.8], vec![0.0, 1.0]).unwrap(),
             }],
             signs: vec![
-                SignSpan { gloss: "a".into(), start: 0.0, end: 0.5 },
-                SignSpan { gloss: "b".into(), start: 0.5, end: 1.0 },
+                SignSpan {
+                    gloss: "a".into(),
+                    start: 0.0,
+                    end: 0.5,
+                },
+                SignSpan {
+                    gloss: "b".into(),
+                    start: 0.5,
+                    end: 1.0,
+                },
             ],
             duration: 1.0,
         }

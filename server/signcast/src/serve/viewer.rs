@@ -26,7 +26,9 @@ const FILES: &[(&str, &str, &[u8])] = &[
     (
         "/vendor/three/examples/jsm/loaders/GLTFLoader.js",
         "text/javascript; charset=utf-8",
-        include_bytes!("../../../../client-sdk/web/vendor/three/examples/jsm/loaders/GLTFLoader.js"),
+        include_bytes!(
+            "../../../../client-sdk/web/vendor/three/examples/jsm/loaders/GLTFLoader.js"
+        ),
     ),
     (
         "/vendor/three/examples/jsm/utils/BufferGeometryUtils.js",
@@ -48,7 +50,10 @@ pub fn routes<S: Clone + Send + Sync + 'static>() -> Router<S> {
     for &(path, mime, bytes) in FILES {
         router = router.route(path, get(move || async move { file(mime, bytes) }));
     }
-    router.route("/index.html", get(|| async { file(FILES[0].1, FILES[0].2) }))
+    router.route(
+        "/index.html",
+        get(|| async { file(FILES[0].1, FILES[0].2) }),
+    )
 }
 
 fn file(mime: &'static str, bytes: &'static [u8]) -> Response {
