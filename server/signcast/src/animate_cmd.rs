@@ -20,16 +20,34 @@ pub enum Format {
     Cas,
     /// Synthesize and sample every frame, then discard it (for timing).
     Null,
+    /// The avatar as glTF binary with the clip as an animation (rotation and weight channels).
+    Gltf,
+    /// Biovision hierarchy: the skeleton and one frame of Euler angles per clip frame.
+    Bvh,
+    /// WebVTT captions of the sign timeline (one cue per gloss).
+    Vtt,
+}
+
+impl Format {
+    /// File name ending of the format in corpus mode.
+    fn extension(self) -> &'static str {
+        match self {
+            Format::Cas | Format::Null => "cas.json",
+            Format::Gltf => "glb",
+            Format::Bvh => "bvh",
+            Format::Vtt => "vtt",
+        }
+    }
 }
 
 /// Arguments of `signcast animate`.
 #[derive(Debug, clap::Args)]
 pub struct AnimateArgs {
-    /// Folder holding COMMON/ and one folder per avatar.
+    /// Folder holding COMMON/ and one folder per avatar (default: the built-in avatars/).
     #[arg(long)]
-    pub avatar_dir: PathBuf,
+    pub avatar_dir: Option<PathBuf>,
     /// Avatar name (a folder of --avatar-dir).
-    #[arg(long)]
+    #[arg(long, default_value = "default")]
     pub avatar: String,
     /// Frames per second of the output.
     #[arg(long, default_value_t = 25.0)]
@@ -40,7 +58,7 @@ pub struct AnimateArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Cas)]
     pub format: Format,
-    /// Corpus mode: write OUT/NAME.cas.json for every input file NAME.sigml.
+    /// Corpus mode: write OUT/NAME.cas.json (.glb, .bvh, .vtt) for every input NAME.sigml.
     #[arg(long)]
     pub corpus_out: Option<PathBuf>,
     /// SiGML files (`-` for standard input).
@@ -55,11 +73,15 @@ pub fn run(args: AnimateArgs) -> anyhow::Result<ExitCode> {
             args.fps
         );
     }
-    let dir = args.avatar_dir.join(&args.avatar);
+    let avatar_dir = match &args.avatar_dir {
+        Some(d) => d.clone(),
+        None => crate::avatars::default_avatar_dir()?,
+    };
+    let dir = avatar_dir.join(&args.avatar);
     let common = args
         .common
         .clone()
-        .unwrap_or_else(|| args.avatar_dir.join("COMMON").join("config.xml"));
+        .unwrap_or_else(|| avatar_dir.join("COMMON").join("config.xml"));
     let avatar = Avatar::load(&dir, Some(&common))
         .with_context(|| format!("loading avatar {}", dir.display()))?;
     let rig = Rig::new(&avatar.asd, &avatar.config)
@@ -69,10 +91,20 @@ pub fn run(args: AnimateArgs) -> anyhow::Result<ExitCode> {
     if let Some(out_dir) = &args.corpus_out {
         std::fs::create_dir_all(out_dir)
             .with_context(|| format!("creating {}", out_dir.display()))?;
-    } else if args.inputs.len() > 1 && args.format == Format::Cas {
+    } else if args.inputs.len() > 1 && args.format != Format::Null {
         anyhow::bail!("several inputs need --corpus-out DIR (or --format null)");
     }
     let stdout = std::io::stdout();
+    // The glTF output carries the avatar itself: export it once.
+    let glb = match args.format {
+        Format::Gltf => Some(
+            avatar
+                .to_glb()
+                .with_context(|| format!("exporting avatar {}", dir.display()))?,
+        ),
+        _ => None,
+    };
+    let parents = avatar.asd.parents();
     for input in &args.inputs {
         let bytes = read_input(input)?;
         let parsed = signcast_sigml::parse(&bytes);
@@ -99,6 +131,33 @@ pub fn run(args: AnimateArgs) -> anyhow::Result<ExitCode> {
                     n += 1;
                 }
                 std::hint::black_box((n, &pose));
+            }
+            (Format::Gltf | Format::Bvh | Format::Vtt, out_dir) => {
+                let bytes = match args.format {
+                    Format::Bvh => signcast_export::to_bvh(&synth.clip, &parents, args.fps)
+                        .with_context(|| format!("{input}: writing BVH"))?
+                        .into_bytes(),
+                    Format::Vtt => signcast_export::to_vtt(&synth.clip).into_bytes(),
+                    _ => signcast_export::to_gltf_with_animation(
+                        glb.as_deref().unwrap_or_default(),
+                        &synth.clip,
+                        args.fps,
+                    )
+                    .with_context(|| format!("{input}: writing glTF"))?,
+                };
+                match out_dir {
+                    Some(out_dir) => {
+                        let path =
+                            out_dir.join(format!("{}.{}", stem(input), args.format.extension()));
+                        std::fs::write(&path, &bytes)
+                            .with_context(|| format!("writing {}", path.display()))?;
+                    }
+                    None => stdout
+                        .lock()
+                        .write_all(&bytes)
+                        .and_then(|()| stdout.lock().flush())
+                        .context("writing to standard output")?,
+                }
             }
             (Format::Cas, Some(out_dir)) => {
                 let path = out_dir.join(format!("{}.cas.json", stem(input)));

@@ -167,3 +167,43 @@ fn null_format_and_corpus_mode() {
     }
     let _ = std::fs::remove_dir_all(&tmp);
 }
+
+/// The built-in default avatar (no reference material needed): captions and BVH carry the
+/// signs that animated, on the clip's timeline.
+#[test]
+fn vtt_and_bvh_outputs_on_the_default_avatar() {
+    let vtt = run(&["--format", "vtt", "-"], TWO_SIGNS.as_bytes());
+    let text = String::from_utf8(vtt.stdout).unwrap();
+    assert_eq!(vtt.status.code(), Some(1), "the broken sign is reported");
+    assert!(text.starts_with("WEBVTT\n"), "{text}");
+    let cues: Vec<&str> = text.lines().filter(|l| l.contains(" --> ")).collect();
+    assert_eq!(cues.len(), 2, "two signs animated: {text}");
+    assert!(
+        text.contains("\nup\n") && text.contains("\ncircle\n"),
+        "{text}"
+    );
+    assert!(cues[0].starts_with("00:00:00.000 --> "), "{text}");
+
+    let bvh = run(
+        &["--format", "bvh", "--fps", "10", "-"],
+        TWO_SIGNS.as_bytes(),
+    );
+    let text = String::from_utf8(bvh.stdout).unwrap();
+    assert!(
+        text.starts_with("HIERARCHY\n"),
+        "{}",
+        &text[..text.len().min(200)]
+    );
+    let frames: usize = text
+        .lines()
+        .find_map(|l| l.strip_prefix("Frames:"))
+        .map(|n| n.trim().parse().unwrap())
+        .unwrap();
+    let motion_lines = text
+        .lines()
+        .skip_while(|l| !l.starts_with("Frame Time:"))
+        .count()
+        - 1;
+    assert_eq!(frames, motion_lines);
+    assert!(frames > 5, "{frames} frames at 10 fps");
+}
