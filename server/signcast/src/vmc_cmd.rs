@@ -37,7 +37,7 @@ pub struct VmcArgs {
     #[arg(long, default_value = "127.0.0.1:39539")]
     pub target: SocketAddr,
     /// Avatar to animate on the server.
-    #[arg(long, default_value = "anna")]
+    #[arg(long, default_value = "default")]
     pub avatar: String,
     /// Frames per second.
     #[arg(long, default_value_t = 25.0)]
