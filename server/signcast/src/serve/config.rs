@@ -2,7 +2,7 @@
 //! optional TOML file, in that order of precedence, over built-in defaults.
 
 use std::net::SocketAddr;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Duration;
 
 use anyhow::Context;
@@ -161,7 +161,7 @@ impl Config {
         } else if let Some(dirs) = file.avatars {
             dirs
         } else {
-            vec![default_avatar_dir()?]
+            vec![crate::avatars::default_avatar_dir()?]
         };
         let admin_keys: Vec<String> = if args.admin_keys.is_empty() {
             file.admin_keys.unwrap_or_default()
@@ -206,21 +206,6 @@ fn seconds(name: &str, value: Option<f64>, default: Duration) -> anyhow::Result<
             anyhow::anyhow!("{name} must be a non-negative number of seconds, got {s}")
         }),
     }
-}
-
-/// The repository's avatars/ folder: ./avatars when run from the repository, else the one
-/// beside the sources this binary was built from.
-fn default_avatar_dir() -> anyhow::Result<PathBuf> {
-    let built_from = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../avatars");
-    for dir in [PathBuf::from("avatars"), built_from] {
-        if dir.is_dir() {
-            return Ok(dir);
-        }
-    }
-    anyhow::bail!(
-        "no avatar folder: the repository's avatars/ folder was not found; pass --avatars DIR \
-         (a folder of avatar folders plus COMMON/) or set SIGNCAST_AVATARS"
-    )
 }
 
 #[cfg(test)]

@@ -110,11 +110,8 @@ impl AvatarEntry {
 }
 
 fn export_glb(avatar: &Avatar) -> Result<Arc<[u8]>, String> {
-    let opts = signcast_avatar::gltf_export::ExportOptions {
-        metres_per_unit: Some(avatar.asd.scale),
-        name: avatar.name.clone(),
-    };
-    signcast_avatar::gltf_export::to_glb(&avatar.def, Some(&avatar.texture.png), &opts)
+    avatar
+        .to_glb()
         .map(Arc::from)
         .map_err(|e| format!("avatar {:?}: glb export failed: {e}", avatar.name))
 }
