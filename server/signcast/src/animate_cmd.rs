@@ -10,8 +10,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::Context;
-use signcast_avatar::Avatar;
-use signcast_synth::{Options, Rig, Synthesis};
+use signcast_synth::{Options, Synthesis};
 
 /// Output format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -73,19 +72,11 @@ pub fn run(args: AnimateArgs) -> anyhow::Result<ExitCode> {
             args.fps
         );
     }
-    let avatar_dir = match &args.avatar_dir {
-        Some(d) => d.clone(),
-        None => crate::avatars::default_avatar_dir()?,
-    };
-    let dir = avatar_dir.join(&args.avatar);
-    let common = args
-        .common
-        .clone()
-        .unwrap_or_else(|| avatar_dir.join("COMMON").join("config.xml"));
-    let avatar = Avatar::load(&dir, Some(&common))
-        .with_context(|| format!("loading avatar {}", dir.display()))?;
-    let rig = Rig::new(&avatar.asd, &avatar.config)
-        .with_context(|| format!("preparing avatar {} for synthesis", dir.display()))?;
+    let (avatar, rig, dir) = crate::avatars::load_for_synthesis(
+        args.avatar_dir.as_deref(),
+        &args.avatar,
+        args.common.as_deref(),
+    )?;
     let options = Options { fps: args.fps };
     let mut any_failed = false;
     if let Some(out_dir) = &args.corpus_out {

@@ -2,6 +2,10 @@
 
 use std::path::{Path, PathBuf};
 
+use anyhow::Context;
+use signcast_avatar::Avatar;
+use signcast_synth::Rig;
+
 /// The built-in avatars folder (a folder of avatar folders plus COMMON/): `$SIGNCAST_AVATARS`
 /// if set, else ./avatars when run from the repository, else the one beside the sources this
 /// binary was built from.
@@ -25,4 +29,27 @@ pub fn default_avatar_dir() -> anyhow::Result<PathBuf> {
         "no avatar folder: the repository's avatars/ folder was not found; pass the avatar \
          folder (a folder of avatar folders plus COMMON/) or set SIGNCAST_AVATARS"
     )
+}
+
+/// Load avatar `name` from `avatar_dir` (default: the built-in folder) over its COMMON config
+/// (`common`, default DIR/COMMON/config.xml) and prepare it for synthesis. Returns the avatar,
+/// its rig and its folder.
+pub fn load_for_synthesis(
+    avatar_dir: Option<&Path>,
+    name: &str,
+    common: Option<&Path>,
+) -> anyhow::Result<(Avatar, Rig, PathBuf)> {
+    let avatar_dir = match avatar_dir {
+        Some(d) => d.to_path_buf(),
+        None => default_avatar_dir()?,
+    };
+    let dir = avatar_dir.join(name);
+    let common = common
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| avatar_dir.join("COMMON").join("config.xml"));
+    let avatar = Avatar::load(&dir, Some(&common))
+        .with_context(|| format!("loading avatar {}", dir.display()))?;
+    let rig = Rig::new(&avatar.asd, &avatar.config)
+        .with_context(|| format!("preparing avatar {} for synthesis", dir.display()))?;
+    Ok((avatar, rig, dir))
 }

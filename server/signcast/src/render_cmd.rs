@@ -9,11 +9,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
-use signcast_avatar::Avatar;
 use signcast_render::{
     Background, Camera, CameraPreset, RenderModel, RenderOptions, RenderSettings, Renderer,
 };
-use signcast_synth::{Options, Rig};
+use signcast_synth::Options;
 
 use crate::animate_cmd::read_input;
 
@@ -59,19 +58,11 @@ pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
             args.fps
         );
     }
-    let avatar_dir = match &args.avatar_dir {
-        Some(d) => d.clone(),
-        None => crate::avatars::default_avatar_dir()?,
-    };
-    let dir = avatar_dir.join(&args.avatar);
-    let common = args
-        .common
-        .clone()
-        .unwrap_or_else(|| avatar_dir.join("COMMON").join("config.xml"));
-    let avatar = Avatar::load(&dir, Some(&common))
-        .with_context(|| format!("loading avatar {}", dir.display()))?;
-    let rig = Rig::new(&avatar.asd, &avatar.config)
-        .with_context(|| format!("preparing avatar {} for synthesis", dir.display()))?;
+    let (avatar, rig, dir) = crate::avatars::load_for_synthesis(
+        args.avatar_dir.as_deref(),
+        &args.avatar,
+        args.common.as_deref(),
+    )?;
 
     let bytes = read_input(&args.input)?;
     let parsed = signcast_sigml::parse(&bytes);
