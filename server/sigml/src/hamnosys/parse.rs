@@ -397,38 +397,33 @@ impl<'a> Parser<'a> {
         }) {
             return Some(o);
         }
+        self.split(|p| Some((p.extfidir1()?, p.palmor1()?)))
+            .map(|(a, b)| Orient2::Split(a, b))
+    }
+
+    /// `( a + b )`: an item for each hand. On failure the cursor is where it was.
+    fn split<T>(&mut self, mut item: impl FnMut(&mut Self) -> Option<T>) -> Option<(T, T)> {
         attempt!(self, {
             if !self.eat(Sym::Parbegin) {
                 return None;
             }
-            let e1 = self.extfidir1()?;
-            let p1 = self.palmor1()?;
+            let a = item(self)?;
             if !self.eat(Sym::Plus) {
                 return None;
             }
-            let e2 = self.extfidir1()?;
-            let p2 = self.palmor1()?;
+            let b = item(self)?;
             if !self.eat(Sym::Parend) {
                 return None;
             }
-            Some(Orient2::Split((e1, p1), (e2, p2)))
+            Some((a, b))
         })
     }
 
     fn handshape2(&mut self) -> Option<Handshape2> {
         if self.peek() == Some(Sym::Parbegin) {
-            return attempt!(self, {
-                self.i += 1;
-                let a = self.handshape1()?;
-                if !self.eat(Sym::Plus) {
-                    return None;
-                }
-                let b = self.handshape1()?;
-                if !self.eat(Sym::Parend) {
-                    return None;
-                }
-                Some(Handshape2::Split(a, b))
-            });
+            return self
+                .split(Self::handshape1)
+                .map(|(a, b)| Handshape2::Split(a, b));
         }
         self.handshape1().map(Handshape2::One)
     }
@@ -531,18 +526,9 @@ impl<'a> Parser<'a> {
 
     fn extfidir2(&mut self) -> Option<ExtFiDir2> {
         if self.peek() == Some(Sym::Parbegin) {
-            return attempt!(self, {
-                self.i += 1;
-                let a = self.extfidir1()?;
-                if !self.eat(Sym::Plus) {
-                    return None;
-                }
-                let b = self.extfidir1()?;
-                if !self.eat(Sym::Parend) {
-                    return None;
-                }
-                Some(ExtFiDir2::Split(a, b))
-            });
+            return self
+                .split(Self::extfidir1)
+                .map(|(a, b)| ExtFiDir2::Split(a, b));
         }
         self.extfidir1().map(ExtFiDir2::One)
     }
@@ -582,18 +568,7 @@ impl<'a> Parser<'a> {
 
     fn palmor2(&mut self) -> Option<PalmOr2> {
         if self.peek() == Some(Sym::Parbegin) {
-            return attempt!(self, {
-                self.i += 1;
-                let a = self.palmor1()?;
-                if !self.eat(Sym::Plus) {
-                    return None;
-                }
-                let b = self.palmor1()?;
-                if !self.eat(Sym::Parend) {
-                    return None;
-                }
-                Some(PalmOr2::Split(a, b))
-            });
+            return self.split(Self::palmor1).map(|(a, b)| PalmOr2::Split(a, b));
         }
         self.palmor1().map(PalmOr2::One)
     }
