@@ -128,7 +128,7 @@ impl Settings {
             vert_spacing: ss.vert_spacing,
             inout_spacing: ss.inout_spacing,
             nearbelly: ss.nearbelly,
-            head_distance: f("gesturegeometry", "headDistance", 0.10),
+            head_distance: c.gesture_geometry.head_distance,
         };
         let g = Geometry::default();
         let geometry = Geometry {
@@ -137,7 +137,7 @@ impl Settings {
             circle_small: f("gesturegeometry/circle_radii", "small", g.circle_small),
             circle_medium: f("gesturegeometry/circle_radii", "medium", g.circle_medium),
             circle_big: f("gesturegeometry/circle_radii", "big", g.circle_big),
-            zigzag_ratio: f("gesturegeometry", "zigzag_ratio", g.zigzag_ratio),
+            zigzag_ratio: c.gesture_geometry.zigzag_ratio,
         };
         Settings {
             timing,
