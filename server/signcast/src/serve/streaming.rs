@@ -26,6 +26,8 @@ pub const PACED_QUEUE: usize = 16;
 pub const BURST_QUEUE: usize = 4;
 /// How long a final `end` event may wait for a full queue.
 const END_TIMEOUT: Duration = Duration::from_secs(1);
+/// How late a paced frame may be and still be sent rather than skipped (wall-clock time).
+const LATE_TOLERANCE: Duration = Duration::from_millis(100);
 
 /// Lifecycle of the whole server, watched by every stream.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -484,9 +486,10 @@ impl Task {
             self.end_clip();
             return None;
         }
-        // If this task woke late, frames that are already past are dropped so the stream
-        // keeps wall-clock time.
-        let t_now = self.clock.time(now);
+        // If this task woke late, frames more than LATE_TOLERANCE past their time are dropped
+        // so the stream keeps wall-clock time; a frame only a little late is still sent (the
+        // next ones follow at once and catch up), since players buffer against jitter.
+        let t_now = self.clock.time(now) - LATE_TOLERANCE.as_secs_f32() * self.clock.speed;
         let latest =
             ((t_now * p.plan.fps + 1e-3).floor().max(0.0) as usize).min(p.plan.frame_count - 1);
         let index = latest.max(p.next);
