@@ -70,9 +70,16 @@ fn main() {
     }
     inputs.sort();
     let options = Options { fps: 25.0 };
+    // `--part a|b|c` runs one part only (for profiling).
+    let part = args
+        .iter()
+        .position(|a| a == "--part")
+        .and_then(|i| args.get(i + 1))
+        .cloned();
+    let runs = |p: &str| part.as_deref().is_none_or(|x| x == p);
 
     // (a) end to end.
-    let passes = 3;
+    let passes = if runs("a") { 3 } else { 0 };
     let t = Instant::now();
     let c0 = cpu_seconds(t);
     let mut frames = 0usize;
@@ -113,7 +120,7 @@ fn main() {
         .iter()
         .map(|(_, b)| signcast_sigml::parse(b).document)
         .collect();
-    let passes = 10;
+    let passes = if runs("b") { 10 } else { 0 };
     let t = Instant::now();
     let c0 = cpu_seconds(t);
     let mut frames = 0usize;
@@ -141,6 +148,7 @@ fn main() {
         .iter()
         .map(|d| synthesize_with(d, &rig, &options).clip)
         .collect();
+    let passes = if runs("c") { 10 } else { 0 };
     let t = Instant::now();
     let c0 = cpu_seconds(t);
     let mut frames = 0usize;

@@ -22,6 +22,7 @@
 pub mod fingers;
 pub mod handshape;
 pub mod ik;
+pub mod keying;
 pub mod location;
 pub mod motion;
 pub mod nonmanual;
@@ -272,7 +273,7 @@ pub fn synthesize_with(doc: &Document, rig: &Rig, options: &Options) -> Synthesi
     }
     tl.duration = t;
     Synthesis {
-        clip: sequence::build_clip(rig, &tl, options.fps),
+        clip: keying::build_clip(rig, &tl, options.fps),
         failures,
     }
 }
