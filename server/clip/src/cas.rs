@@ -58,23 +58,30 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
     let count = clip.frame_count(fps);
     let mut frames = clip.frames(fps);
     let mut pose = Pose::default();
-    let mut buf = Vec::with_capacity(64 * 1024);
+    let mut buf: Vec<u8> = Vec::with_capacity(64 * 1024);
     let names: Vec<&str> = clip.morphs.iter().map(|m| cut4(&m.morph)).collect();
-    let trans: Vec<String> = clip
+    // Each bone's element up to its rotation (`{"id4cc":"…","trans":[…],"rot":[`), and the
+    // whole element as last written with the rotation it was written for: most bones do not
+    // move in a frame, so their text is reused instead of formatted again.
+    let heads: Vec<Vec<u8>> = clip
         .bones
         .iter()
         .map(|b| {
-            let mut s = String::new();
+            let mut h = b"{\"id4cc\":\"".to_vec();
+            push_json_escaped(&mut h, cut4(&b.bone));
+            h.extend_from_slice(b"\",\"trans\":[");
             let t = b.rest_translation;
             for (i, v) in [t.x, t.y, t.z].into_iter().enumerate() {
                 if i > 0 {
-                    s.push(',');
+                    h.push(b',');
                 }
-                push_fixed5(&mut s, v);
+                push_fixed5(&mut h, v);
             }
-            s
+            h.extend_from_slice(b"],\"rot\":[");
+            h
         })
         .collect();
+    let mut written: Vec<Option<([u32; 4], Vec<u8>)>> = vec![None; clip.bones.len()];
 
     // Frame i belongs to the last sign that has started by its time; signs without frames
     // still appear, so sign indices stay those of the document.
@@ -86,7 +93,6 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
     let sign_count = clip.signs.len().max(1);
     buf.push(b'[');
     let mut frame_index = 0usize;
-    let mut text = String::with_capacity(8 * 1024);
     for sign in 0..sign_count {
         let first = if sign == 0 {
             0
@@ -103,61 +109,69 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
             buf.push(b',');
         }
         buf.extend_from_slice(b"{\"signIndex\":");
-        buf.extend_from_slice(sign.to_string().as_bytes());
+        push_u64(&mut buf, sign as u64);
         buf.extend_from_slice(b",\"gloss\":");
         serde_json::to_writer(&mut buf, gloss).map_err(io::Error::other)?;
         buf.extend_from_slice(b",\"baseFrameIndex\":");
-        buf.extend_from_slice(first.to_string().as_bytes());
+        push_u64(&mut buf, first as u64);
         buf.extend_from_slice(b",\"frames\":[\n");
         while frame_index < end {
             let Some((index, _)) = frames.next_into(&mut pose) else {
                 break;
             };
-            text.clear();
             if index > first {
-                text.push_str(",\n");
+                buf.extend_from_slice(b",\n");
             }
             let time_ms = (index as f64 * 1000.0 / fps as f64).round() as i64;
             let next_ms = ((index + 1) as f64 * 1000.0 / fps as f64).round() as i64;
-            text.push_str("{\"time\":");
-            text.push_str(&time_ms.to_string());
-            text.push_str(",\"duration\":");
-            text.push_str(&(next_ms - time_ms).to_string());
-            text.push_str(",\"morphs\":[");
+            buf.extend_from_slice(b"{\"time\":");
+            push_u64(&mut buf, time_ms.unsigned_abs());
+            buf.extend_from_slice(b",\"duration\":");
+            push_u64(&mut buf, (next_ms - time_ms).unsigned_abs());
+            buf.extend_from_slice(b",\"morphs\":[");
             let mut firstm = true;
             for (name, &w) in names.iter().zip(&pose.morph_weights) {
                 if index == 0 || round5(w) != 0 {
                     if !firstm {
-                        text.push(',');
+                        buf.push(b',');
                     }
                     firstm = false;
-                    text.push_str("{\"id4cc\":\"");
-                    push_json_escaped(&mut text, name);
-                    text.push_str("\",\"amount\":");
-                    push_fixed5(&mut text, w);
-                    text.push('}');
+                    buf.extend_from_slice(b"{\"id4cc\":\"");
+                    push_json_escaped(&mut buf, name);
+                    buf.extend_from_slice(b"\",\"amount\":");
+                    push_fixed5(&mut buf, w);
+                    buf.push(b'}');
                 }
             }
-            text.push_str("],\"bones\":[");
-            for (i, (b, q)) in clip.bones.iter().zip(&pose.rotations).enumerate() {
+            buf.extend_from_slice(b"],\"bones\":[");
+            for (i, ((q, head), last)) in pose
+                .rotations
+                .iter()
+                .zip(&heads)
+                .zip(&mut written)
+                .enumerate()
+            {
                 if i > 0 {
-                    text.push(',');
+                    buf.push(b',');
                 }
-                text.push_str("{\"id4cc\":\"");
-                push_json_escaped(&mut text, cut4(&b.bone));
-                text.push_str("\",\"trans\":[");
-                text.push_str(&trans[i]);
-                text.push_str("],\"rot\":[");
-                for (k, v) in [q.x, q.y, q.z, q.w].into_iter().enumerate() {
-                    if k > 0 {
-                        text.push(',');
+                let bits = [q.x, q.y, q.z, q.w].map(f32::to_bits);
+                match last {
+                    Some((b, text)) if *b == bits => buf.extend_from_slice(text),
+                    _ => {
+                        let mut text = head.clone();
+                        for (k, v) in [q.x, q.y, q.z, q.w].into_iter().enumerate() {
+                            if k > 0 {
+                                text.push(b',');
+                            }
+                            push_fixed5(&mut text, v);
+                        }
+                        text.extend_from_slice(b"]}");
+                        buf.extend_from_slice(&text);
+                        *last = Some((bits, text));
                     }
-                    push_fixed5(&mut text, v);
                 }
-                text.push_str("]}");
             }
-            text.push_str("]}");
-            buf.extend_from_slice(text.as_bytes());
+            buf.extend_from_slice(b"]}");
             frame_index += 1;
             if buf.len() > 60 * 1024 {
                 out.write_all(&buf)?;
@@ -195,71 +209,57 @@ fn round5(v: f32) -> i64 {
 
 /// `v` rounded to 5 decimals, shortest form ("0.70733", "1.0", "-0.5"), without going through
 /// float formatting: the hot loop of CAS output.
-fn push_fixed5(s: &mut String, v: f32) {
+fn push_fixed5(out: &mut Vec<u8>, v: f32) {
     let n = round5(v);
     if n < 0 {
-        s.push('-');
+        out.push(b'-');
     }
     let a = n.unsigned_abs();
-    let int = a / 100_000;
-    let mut frac = a % 100_000;
-    s.push_str(itoa_u64(int).as_str());
-    s.push('.');
+    push_u64(out, a / 100_000);
+    out.push(b'.');
+    let frac = a % 100_000;
     if frac == 0 {
-        s.push('0');
+        out.push(b'0');
         return;
     }
-    let mut digits = 5;
-    while frac.is_multiple_of(10) {
-        frac /= 10;
-        digits -= 1;
-    }
-    let f = itoa_u64(frac);
-    for _ in f.len()..digits {
-        s.push('0');
-    }
-    s.push_str(f.as_str());
+    let digits = [
+        frac / 10_000,
+        frac / 1_000 % 10,
+        frac / 100 % 10,
+        frac / 10 % 10,
+        frac % 10,
+    ];
+    let len = digits.iter().rposition(|&d| d != 0).map_or(1, |i| i + 1);
+    out.extend(digits.iter().take(len).map(|&d| b'0' + d as u8));
 }
 
-/// A small stack buffer for an unsigned integer's decimal digits.
-struct Digits {
-    buf: [u8; 20],
-    start: usize,
-}
-
-impl Digits {
-    fn as_str(&self) -> &str {
-        // Only ASCII digits are ever written.
-        std::str::from_utf8(&self.buf[self.start..]).unwrap_or("0")
+/// An unsigned integer's decimal digits.
+fn push_u64(out: &mut Vec<u8>, v: u64) {
+    if v < 10 {
+        out.push(b'0' + v as u8);
+        return;
     }
-    fn len(&self) -> usize {
-        self.buf.len() - self.start
-    }
-}
-
-fn itoa_u64(mut v: u64) -> Digits {
-    let mut d = Digits {
-        buf: [0; 20],
-        start: 20,
-    };
-    loop {
-        d.start -= 1;
-        d.buf[d.start] = b'0' + (v % 10) as u8;
+    let mut buf = [0u8; 20];
+    let mut start = buf.len();
+    let mut v = v;
+    while v > 0 {
+        start -= 1;
+        buf[start] = b'0' + (v % 10) as u8;
         v /= 10;
-        if v == 0 {
-            break;
-        }
     }
-    d
+    out.extend_from_slice(&buf[start..]);
 }
 
-fn push_json_escaped(s: &mut String, name: &str) {
+fn push_json_escaped(out: &mut Vec<u8>, name: &str) {
     for c in name.chars() {
         match c {
-            '"' => s.push_str("\\\""),
-            '\\' => s.push_str("\\\\"),
-            c if (c as u32) < 0x20 => s.push_str(&format!("\\u{:04x}", c as u32)),
-            c => s.push(c),
+            '"' => out.extend_from_slice(b"\\\""),
+            '\\' => out.extend_from_slice(b"\\\\"),
+            c if (c as u32) < 0x20 => out.extend_from_slice(format!("\\u{:04x}", c as u32).as_bytes()),
+            c => {
+                let mut b = [0u8; 4];
+                out.extend_from_slice(c.encode_utf8(&mut b).as_bytes());
+            }
         }
     }
 }
@@ -282,11 +282,14 @@ mod tests {
             (0.000_01, "0.00001"),
             (-0.151_13, "-0.15113"),
             (12.25, "12.25"),
+            (0.1, "0.1"),
+            (-0.001, "-0.001"),
+            (1234.5, "1234.5"),
         ];
         for (v, want) in cases {
-            let mut s = String::new();
+            let mut s = Vec::new();
             push_fixed5(&mut s, v);
-            assert_eq!(s, want, "{v}");
+            assert_eq!(String::from_utf8(s).unwrap(), want, "{v}");
         }
     }
 

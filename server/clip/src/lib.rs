@@ -167,6 +167,9 @@ pub struct Frames<'a> {
     count: usize,
     bone_cursors: Vec<usize>,
     morph_cursors: Vec<usize>,
+    /// Tracks with more than one key: after the first frame only these are sampled again.
+    keyed_bones: Vec<usize>,
+    keyed_morphs: Vec<usize>,
 }
 
 impl<'a> Frames<'a> {
@@ -183,11 +186,19 @@ impl<'a> Frames<'a> {
             count: clip.frame_count(fps),
             bone_cursors: vec![0; clip.bones.len()],
             morph_cursors: vec![0; clip.morphs.len()],
+            keyed_bones: (0..clip.bones.len())
+                .filter(|&i| !clip.bones[i].rotation.is_constant())
+                .collect(),
+            keyed_morphs: (0..clip.morphs.len())
+                .filter(|&i| !clip.morphs[i].weight.is_constant())
+                .collect(),
         }
     }
 
     /// Sample the next frame into `pose`, reusing its buffers; returns the frame's index and
-    /// time, or `None` at the end. The allocation-free form of `next()`.
+    /// time, or `None` at the end. The allocation-free form of `next()`. Pass the same pose
+    /// every call: after the first frame, tracks with a single key (constant) are not written
+    /// again.
     pub fn next_into(&mut self, pose: &mut Pose) -> Option<(usize, f32)> {
         if self.next >= self.count {
             return None;
@@ -195,22 +206,34 @@ impl<'a> Frames<'a> {
         let index = self.next;
         self.next += 1;
         let t = index as f32 / self.fps;
-        pose.rotations.clear();
-        pose.rotations.extend(
-            self.clip
-                .bones
-                .iter()
-                .zip(self.bone_cursors.iter_mut())
-                .map(|(b, c)| b.rotation.sample_from(t, c)),
-        );
-        pose.morph_weights.clear();
-        pose.morph_weights.extend(
-            self.clip
-                .morphs
-                .iter()
-                .zip(self.morph_cursors.iter_mut())
-                .map(|(m, c)| m.weight.sample_from(t, c)),
-        );
+        let bones = &self.clip.bones;
+        let morphs = &self.clip.morphs;
+        let whole = index == 0
+            || pose.rotations.len() != bones.len()
+            || pose.morph_weights.len() != morphs.len();
+        if whole {
+            pose.rotations.clear();
+            pose.rotations.extend(
+                bones
+                    .iter()
+                    .zip(self.bone_cursors.iter_mut())
+                    .map(|(b, c)| b.rotation.sample_from(t, c)),
+            );
+            pose.morph_weights.clear();
+            pose.morph_weights.extend(
+                morphs
+                    .iter()
+                    .zip(self.morph_cursors.iter_mut())
+                    .map(|(m, c)| m.weight.sample_from(t, c)),
+            );
+        } else {
+            for &i in &self.keyed_bones {
+                pose.rotations[i] = bones[i].rotation.sample_from(t, &mut self.bone_cursors[i]);
+            }
+            for &i in &self.keyed_morphs {
+                pose.morph_weights[i] = morphs[i].weight.sample_from(t, &mut self.morph_cursors[i]);
+            }
+        }
         Some((index, t))
     }
 }
@@ -284,6 +307,28 @@ mod tests {
                 assert_eq!(f.pose, clip.sample(f.time), "fps {fps} frame {}", f.index);
             }
         }
+    }
+
+    #[test]
+    fn next_into_with_a_reused_pose_agrees_with_random_access_sampling() {
+        let clip = two_sign_clip();
+        let mut pose = Pose::default();
+        let mut frames = clip.frames(25.0);
+        let mut n = 0;
+        while let Some((index, t)) = frames.next_into(&mut pose) {
+            assert_eq!(pose, clip.sample(t), "frame {index}");
+            n += 1;
+        }
+        assert_eq!(n, clip.frame_count(25.0));
+        // A pose left by another clip (other track counts) is filled whole.
+        let mut other = Pose {
+            rotations: vec![Quat::from_rotation_x(1.0); 5],
+            morph_weights: vec![0.5; 3],
+        };
+        let mut frames = clip.frames(25.0);
+        frames.next_into(&mut Pose::default());
+        let (_, t) = frames.next_into(&mut other).unwrap();
+        assert_eq!(other, clip.sample(t));
     }
 
     #[test]

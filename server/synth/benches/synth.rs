@@ -49,7 +49,7 @@ fn main() {
             return;
         }
     };
-    let rig = match Rig::new(&avatar.asd, &avatar.config) {
+    let rig = match Rig::from_avatar(&avatar) {
         Ok(r) => r,
         Err(e) => {
             println!("cannot build the rig: {e}");
@@ -89,8 +89,7 @@ fn main() {
     for pass in 0..passes {
         for (name, input) in &inputs {
             let parsed = signcast_sigml::parse(input);
-            let mut s = synthesize_with(&parsed.document, &rig, &options);
-            signcast_synth::nonmanual::apply(&mut s.clip, &parsed.document, &avatar, &s.failures);
+            let s = synthesize_with(&parsed.document, &rig, &options);
             failed += s.failures.len();
             buf.clear();
             if signcast_clip::cas::write(&s.clip, 25.0, &mut buf).is_ok() {
@@ -127,8 +126,7 @@ fn main() {
     let mut pose = signcast_clip::Pose::default();
     for _ in 0..passes {
         for doc in &docs {
-            let mut s = synthesize_with(doc, &rig, &options);
-            signcast_synth::nonmanual::apply(&mut s.clip, doc, &avatar, &s.failures);
+            let s = synthesize_with(doc, &rig, &options);
             let mut it = s.clip.frames(25.0);
             while it.next_into(&mut pose).is_some() {
                 frames += 1;

@@ -1,7 +1,15 @@
 //! Keying: the hands' timelines sampled through arm IK into the clip's bone curves, with keys
-//! dropped where their neighbours interpolate them closely.
+//! dropped where their neighbours interpolate them closely, and the clip slowed down where a
+//! wrist would move faster than a signer's can.
+//!
+//! The speed limit: the rule is no wrist step above 15 cm between frames at 25 fps
+//! (3.75 m/s). Animgen breaks it on about 6 % of the corpus — parallel parts whose moves add
+//! up, contacts reached in one frame — and those jumps are glitches, not signing. Here the
+//! keys are checked as they are made; where a wrist's speed between two keys exceeds
+//! [`MAX_WRIST_SPEED`], that stretch of the timeline is played slower (a time warp), the
+//! rest of the clip keeps its timing, and sign spans move with the warp.
 
-use glam::Quat;
+use glam::{Quat, Vec3};
 use signcast_clip::{BoneTrack, Clip, Curve};
 
 use crate::Rig;
@@ -9,8 +17,17 @@ use crate::motion;
 use crate::sequence::Timeline;
 use crate::skeleton::Hand;
 
+/// Fastest wrist speed kept, m/s: a margin under the 3.75 m/s (15 cm per 25 fps frame) limit,
+/// because keys are checked between key times and the motion can be uneven inside a step.
+pub const MAX_WRIST_SPEED: f32 = 3.4;
+
+/// How many times the keys are made again with a stronger warp before giving up (each pass
+/// only slows the stretches that are still too fast; two are almost always enough).
+const MAX_WARP_PASSES: usize = 4;
+
 /// Samples both hands' timelines through IK into a clip of every skeleton bone, keyed at
-/// `key_rate` keys per second (at least 25).
+/// `key_rate` keys per second (at least 25), slowed where a wrist would exceed
+/// [`MAX_WRIST_SPEED`].
 pub fn build_clip(rig: &Rig, tl: &Timeline, key_rate: f32) -> Clip {
     let key_rate = if key_rate.is_finite() {
         key_rate.clamp(25.0, 1000.0)
@@ -20,14 +37,87 @@ pub fn build_clip(rig: &Rig, tl: &Timeline, key_rate: f32) -> Clip {
     let sk = &rig.sk;
     let n = sk.names.len();
     let dur = tl.duration.max(0.0);
-    let steps = ((dur * key_rate).ceil() as usize).max(1);
+    // Only the arms are driven by the timelines: every other bone keeps its bind rotation
+    // (nonmanuals add theirs later), so only the arm bones are keyed.
+    let driven: Vec<usize> = sk
+        .arms
+        .iter()
+        .flat_map(|a| {
+            [a.clavicle, a.upper, a.lower, a.wrist]
+                .into_iter()
+                .chain(a.fingers.iter().copied())
+        })
+        .filter(|&j| j < n)
+        .collect();
+    let mut warp = Warp::identity(dur, key_rate);
+    let mut keyed = key(rig, tl, &driven, &warp, key_rate);
+    for _ in 0..MAX_WARP_PASSES {
+        if !warp.slow_down(&keyed, MAX_WRIST_SPEED) {
+            break;
+        }
+        keyed = key(rig, tl, &driven, &warp, key_rate);
+    }
+
+    let mut slot: Vec<Option<usize>> = vec![None; n];
+    for (k, &j) in driven.iter().enumerate() {
+        slot[j] = Some(k);
+    }
+    let Keyed {
+        times, mut keys, ..
+    } = keyed;
+    let bones = (0..n)
+        .map(|j| {
+            let rotation = match slot[j] {
+                Some(k) => compress(&times, std::mem::take(&mut keys[k]), sk.bind[j]),
+                None => Curve::constant(sk.bind[j]),
+            };
+            BoneTrack {
+                bone: sk.names[j].clone(),
+                rest_translation: sk.offsets[j],
+                rotation,
+            }
+        })
+        .collect();
+    let signs = tl
+        .spans
+        .iter()
+        .map(|s| signcast_clip::SignSpan {
+            gloss: s.gloss.clone(),
+            start: warp.forward(s.start),
+            end: warp.forward(s.end),
+        })
+        .collect();
+    Clip {
+        bones,
+        morphs: Vec::new(),
+        signs,
+        duration: warp.forward(dur),
+    }
+}
+
+/// The keys of one pass: clip times, the timeline times they show, the driven bones' local
+/// rotations and both wrists' positions at each.
+struct Keyed {
+    times: Vec<f32>,
+    source: Vec<f32>,
+    keys: Vec<Vec<Quat>>,
+    wrists: Vec<[Vec3; 2]>,
+}
+
+fn key(rig: &Rig, tl: &Timeline, driven: &[usize], warp: &Warp, key_rate: f32) -> Keyed {
+    let sk = &rig.sk;
+    let total = warp.forward(tl.duration.max(0.0));
+    let steps = ((total * key_rate).ceil() as usize).max(1);
     let mut times: Vec<f32> = (0..=steps)
-        .map(|i| (i as f32 / key_rate).min(dur))
+        .map(|i| (i as f32 / key_rate).min(total))
         .collect();
     times.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
-    let mut keys: Vec<Vec<Quat>> = vec![Vec::with_capacity(times.len()); n];
+    let source: Vec<f32> = times.iter().map(|&t| warp.inverse(t)).collect();
+    let mut keys: Vec<Vec<Quat>> = vec![Vec::with_capacity(times.len()); driven.len()];
+    let mut wrists = Vec::with_capacity(times.len());
     let mut local = sk.bind.clone();
-    for &t in &times {
+    for &t in &source {
+        let mut at = [Vec3::ZERO; 2];
         for hand in [Hand::Dominant, Hand::Nondominant] {
             let h = hand.index();
             let pose = motion::eval_items(&tl.hands[h], t, &rig.wait[h]);
@@ -39,26 +129,100 @@ pub fn build_clip(rig: &Rig, tl: &Timeline, key_rate: f32) -> Clip {
             for (&j, &q) in arm.fingers.iter().zip(&pose.fingers) {
                 local[j] = q;
             }
+            at[h] = pose.wrist;
         }
-        for (k, q) in keys.iter_mut().zip(&local) {
-            k.push(*q);
+        for (k, &j) in keys.iter_mut().zip(driven) {
+            k.push(local[j]);
+        }
+        wrists.push(at);
+    }
+    Keyed {
+        times,
+        source,
+        keys,
+        wrists,
+    }
+}
+
+/// A monotone map from timeline time to clip time: piecewise linear over a grid of timeline
+/// intervals, each played `rate` times slower (rate ≥ 1).
+#[derive(Debug, Clone)]
+struct Warp {
+    /// Grid step (timeline seconds) and the grid's end.
+    step: f32,
+    end: f32,
+    rate: Vec<f32>,
+    /// Clip time at each grid point (one more than `rate`).
+    at: Vec<f32>,
+}
+
+impl Warp {
+    fn identity(end: f32, key_rate: f32) -> Self {
+        let step = 1.0 / key_rate;
+        let cells = ((end / step).ceil() as usize).max(1);
+        let mut w = Self {
+            step,
+            end,
+            rate: vec![1.0; cells],
+            at: Vec::new(),
+        };
+        w.integrate();
+        w
+    }
+
+    fn integrate(&mut self) {
+        self.at.clear();
+        self.at.push(0.0);
+        let mut acc = 0.0;
+        for (i, r) in self.rate.iter().enumerate() {
+            let len = (self.end - i as f32 * self.step).clamp(0.0, self.step);
+            acc += len * r;
+            self.at.push(acc);
         }
     }
-    let bones = (0..n)
-        .map(|j| {
-            let vals = std::mem::take(&mut keys[j]);
-            BoneTrack {
-                bone: sk.names[j].clone(),
-                rest_translation: sk.offsets[j],
-                rotation: compress(&times, vals, sk.bind[j]),
+
+    fn forward(&self, t: f32) -> f32 {
+        let t = t.clamp(0.0, self.end);
+        let i = ((t / self.step) as usize).min(self.rate.len() - 1);
+        self.at[i] + (t - i as f32 * self.step) * self.rate[i]
+    }
+
+    fn inverse(&self, tau: f32) -> f32 {
+        // The first grid point past tau, then back along that cell's rate.
+        let i = self.at.partition_point(|&a| a <= tau).clamp(1, self.rate.len()) - 1;
+        let t = i as f32 * self.step + (tau - self.at[i]) / self.rate[i];
+        t.clamp(0.0, self.end)
+    }
+
+    /// Slows the grid cells under every key step where a wrist moves faster than `limit`;
+    /// returns whether anything changed.
+    fn slow_down(&mut self, keyed: &Keyed, limit: f32) -> bool {
+        let mut changed = false;
+        for k in 1..keyed.times.len() {
+            let dt = keyed.times[k] - keyed.times[k - 1];
+            if dt <= 1e-6 {
+                continue;
             }
-        })
-        .collect();
-    Clip {
-        bones,
-        morphs: Vec::new(),
-        signs: tl.spans.clone(),
-        duration: dur,
+            let (a, b) = (keyed.wrists[k - 1], keyed.wrists[k]);
+            let step = (b[0] - a[0]).length().max((b[1] - a[1]).length());
+            let speed = step / dt;
+            if !(speed > limit) || !speed.is_finite() {
+                continue;
+            }
+            // A little more than needed, so that one more pass rarely is.
+            let factor = speed / limit * 1.05;
+            let (t0, t1) = (keyed.source[k - 1], keyed.source[k]);
+            let first = ((t0 / self.step) as usize).min(self.rate.len() - 1);
+            let last = ((t1 / self.step).ceil() as usize).clamp(first + 1, self.rate.len());
+            for r in &mut self.rate[first..last] {
+                *r *= factor;
+            }
+            changed = true;
+        }
+        if changed {
+            self.integrate();
+        }
+        changed
     }
 }
 
@@ -68,31 +232,127 @@ fn compress(times: &[f32], vals: Vec<Quat>, fallback: Quat) -> Curve<Quat> {
     let Some(&first) = vals.first() else {
         return Curve::constant(fallback);
     };
-    if vals.iter().all(|q| q.dot(first).abs() > 1.0 - 1e-9) {
+    // Same rotation up to rounding (a dot-product test cannot tell: 1 − 1e-9 is 1.0 in f32).
+    if vals.iter().all(|&q| same_rotation(q, first, 1e-12)) {
         return Curve::constant(first);
     }
-    let mut kt = vec![times[0]];
-    let mut kv = vec![vals[0]];
-    for i in 1..vals.len() {
-        let last = i + 1 == vals.len();
-        if !last {
-            let (t0, q0) = (
-                *kt.last().unwrap_or(&times[0]),
-                *kv.last().unwrap_or(&vals[0]),
-            );
+    // Kept keys are compacted to the front of `vals` (key i is only read before it can be
+    // overwritten), so the curve needs one new allocation, its times.
+    let mut vals = vals;
+    let n = vals.len().min(times.len());
+    let mut kt = Vec::with_capacity(n);
+    kt.push(times[0]);
+    let mut kept = 1usize;
+    for i in 1..n {
+        if i + 1 < n {
+            let (t0, q0) = (kt[kt.len() - 1], vals[kept - 1]);
             let s = (times[i] - t0) / (times[i + 1] - t0);
-            let b = if q0.dot(vals[i + 1]) < 0.0 {
-                -vals[i + 1]
-            } else {
-                vals[i + 1]
-            };
+            let next = vals[i + 1];
+            let b = if q0.dot(next) < 0.0 { -next } else { next };
             let guess = q0.lerp(b, s).normalize();
-            if guess.angle_between(vals[i]) < 2e-4 {
+            if same_rotation(guess, vals[i], 1e-8) {
                 continue;
             }
         }
         kt.push(times[i]);
-        kv.push(vals[i]);
+        vals[kept] = vals[i];
+        kept += 1;
     }
+    vals.truncate(kept);
+    let kv = vals;
     Curve::new(kt, kv).unwrap_or_else(|_| Curve::constant(first))
+}
+
+/// Whether unit quaternions `a` and `b` are the same rotation within a squared chord of
+/// `chord2` (the chord between unit quaternions is about half the angle between them, so
+/// 1e-8 is an angle under 2e-4 rad), without acos (imprecise this close to 1).
+fn same_rotation(a: Quat, b: Quat, chord2: f32) -> bool {
+    (a - b).length_squared().min((a + b).length_squared()) < chord2
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::posture::HandPose;
+    use crate::timing::Profile;
+    use crate::{Rig, Settings};
+
+    #[test]
+    fn warp_inverse_undoes_forward_and_slowed_cells_last_longer() {
+        let mut w = Warp::identity(1.0, 25.0);
+        assert!((w.forward(0.5) - 0.5).abs() < 1e-6);
+        w.rate[10] = 3.0;
+        w.integrate();
+        assert!((w.forward(1.0) - 1.08).abs() < 1e-5, "one 40 ms cell 3x slower");
+        for i in 0..=100 {
+            let t = i as f32 / 100.0;
+            assert!((w.inverse(w.forward(t)) - t).abs() < 1e-5, "t {t}");
+        }
+    }
+
+    /// The dominant wrist jumps 60 cm in 40 ms in the middle of a 1 s timeline: the clip must
+    /// slow that stretch so that no 25 fps step exceeds 15 cm, keep the rest of its timing,
+    /// and move the sign spans with it.
+    #[test]
+    fn a_wrist_faster_than_the_limit_is_slowed_and_the_rest_keeps_its_timing() {
+        let rig = Rig::from_parts(crate::testing::tiny_skeleton(), &Settings::default()).unwrap();
+        let w0 = rig.wait[0].clone();
+        let mut w1 = w0.clone();
+        w1.wrist += Vec3::new(0.0, 0.6, 0.0);
+        let stroke = |t0: f32, t1: f32, from: &HandPose, to: &HandPose| {
+            motion::Item::Stroke(motion::Stroke {
+                t0,
+                t1,
+                from: from.clone(),
+                to: to.clone(),
+                path: motion::Path::Line,
+                profile: Profile::Linear,
+            })
+        };
+        let tl = Timeline {
+            hands: [
+                vec![
+                    stroke(0.0, 0.48, &w0, &w0),
+                    stroke(0.48, 0.52, &w0, &w1),
+                    stroke(0.52, 1.0, &w1, &w1),
+                ],
+                Vec::new(),
+            ],
+            spans: vec![
+                signcast_clip::SignSpan {
+                    gloss: "a".into(),
+                    start: 0.0,
+                    end: 0.48,
+                },
+                signcast_clip::SignSpan {
+                    gloss: "b".into(),
+                    start: 0.48,
+                    end: 1.0,
+                },
+            ],
+            duration: 1.0,
+        };
+        let clip = build_clip(&rig, &tl, 25.0);
+        // 60 cm at <= 3.4 m/s takes >= 0.176 s instead of 0.04 s.
+        assert!(clip.duration > 1.13, "duration {}", clip.duration);
+        assert!(clip.duration < 1.3, "only the fast stretch is slowed: {}", clip.duration);
+        assert!((clip.signs[0].end - 0.48).abs() < 0.045, "{:?}", clip.signs);
+        assert!((clip.signs[1].end - clip.duration).abs() < 1e-5);
+        let sk = &rig.sk;
+        let wrist = sk.arms[0].wrist;
+        let mut last: Option<Vec3> = None;
+        let mut pose = signcast_clip::Pose::default();
+        let mut frames = clip.frames(25.0);
+        let mut moved = 0.0_f32;
+        while frames.next_into(&mut pose).is_some() {
+            let p = sk.world(&pose.rotations).pos[wrist];
+            if let Some(l) = last {
+                let step = (p - l).length();
+                assert!(step <= 0.15, "wrist step {step} m");
+                moved += step;
+            }
+            last = Some(p);
+        }
+        assert!(moved > 0.2, "the wrist still makes the move: {moved} m");
+    }
 }

@@ -161,6 +161,9 @@ pub struct Rig {
     pub shaper: FingerShaper,
     /// The wait posture of each hand.
     pub wait: [HandPose; 2],
+    /// The avatar's nonmanuals, when the rig was made from a whole avatar
+    /// ([`Rig::from_avatar`]): [`synthesize_with`] then adds them to every clip.
+    pub nonmanuals: Option<nonmanual::NonmanualRig>,
 }
 
 /// Borrowed parts of a rig being built (for the wait posture).
@@ -175,7 +178,14 @@ pub struct RigParts<'a> {
 }
 
 impl Rig {
-    /// A rig from an avatar's `asd.xml` and merged config.
+    /// A rig from a whole avatar: the manual part and its nonmanuals.
+    pub fn from_avatar(avatar: &Avatar) -> Result<Rig, SynthError> {
+        let mut rig = Rig::new(&avatar.asd, &avatar.config)?;
+        rig.nonmanuals = Some(nonmanual::NonmanualRig::new(avatar));
+        Ok(rig)
+    }
+
+    /// A rig from an avatar's `asd.xml` and merged config (manual part only).
     pub fn new(asd: &Asd, config: &Config) -> Result<Rig, SynthError> {
         let hands = handshape::Hands::new(&config.hands, asd, config.wait_gesture())
             .map_err(|e| SynthError::Avatar(format!("hand tables: {e}")))?;
@@ -217,22 +227,20 @@ impl Rig {
             shaper,
             wait,
             sk,
+            nonmanuals: None,
         })
     }
 }
 
-/// Synthesizes every sign of `doc` on `avatar` (builds a [`Rig`]; build one yourself with
-/// [`Rig::new`] to synthesize many documents). The clip carries the avatar's CAS morph
-/// channels, all at zero (non-manuals are not synthesized here).
+/// Synthesizes every sign of `doc` on `avatar`, manual part and nonmanuals (builds a
+/// [`Rig`]; build one yourself with [`Rig::from_avatar`] to synthesize many documents).
 pub fn synthesize(
     doc: &Document,
     avatar: &Avatar,
     options: &Options,
 ) -> Result<Synthesis, SynthError> {
-    let rig = Rig::new(&avatar.asd, &avatar.config)?;
-    let mut out = synthesize_with(doc, &rig, options);
-    nonmanual::apply(&mut out.clip, doc, avatar, &out.failures);
-    Ok(out)
+    let rig = Rig::from_avatar(avatar)?;
+    Ok(synthesize_with(doc, &rig, options))
 }
 
 /// Constant zero tracks for the given morph channels.
@@ -245,7 +253,8 @@ pub fn zero_morphs(ids: &[String]) -> Vec<signcast_clip::MorphTrack> {
         .collect()
 }
 
-/// Synthesizes every sign of `doc` on the rig's avatar.
+/// Synthesizes every sign of `doc` on the rig's avatar (with its nonmanuals when the rig has
+/// them).
 pub fn synthesize_with(doc: &Document, rig: &Rig, options: &Options) -> Synthesis {
     let mut tl = sequence::Timeline::default();
     let mut poses = rig.wait.clone();
@@ -272,8 +281,9 @@ pub fn synthesize_with(doc: &Document, rig: &Rig, options: &Options) -> Synthesi
         }
     }
     tl.duration = t;
-    Synthesis {
-        clip: keying::build_clip(rig, &tl, options.fps),
-        failures,
+    let mut clip = keying::build_clip(rig, &tl, options.fps);
+    if let Some(nm) = &rig.nonmanuals {
+        nm.apply(&mut clip, doc, &failures);
     }
+    Synthesis { clip, failures }
 }

@@ -104,28 +104,80 @@ pub struct NonmanualReport {
     pub warnings: Vec<String>,
 }
 
+/// One avatar's nonmanual definitions with what every clip needs from them worked out once:
+/// the CAS morph channels, the timing settings, and the warning about morphs its mesh lacks.
+#[derive(Debug, Clone)]
+pub struct NonmanualRig {
+    pub defs: Nonmanuals,
+    pub settings: NmSettings,
+    cas_ids: Vec<String>,
+    mesh_warning: Option<String>,
+    avatar: String,
+}
+
+impl NonmanualRig {
+    /// Prepares `avatar`'s nonmanuals.
+    pub fn new(avatar: &Avatar) -> Self {
+        let mesh = avatar.mesh_morph_names();
+        Self::from_parts(
+            avatar.nonmanuals.clone(),
+            Some(&mesh),
+            NmSettings::from_config(&avatar.config),
+            &avatar.name,
+        )
+    }
+
+    /// Prepares definitions on their own; `mesh_morphs` as in [`apply_with`].
+    pub fn from_parts(
+        defs: Nonmanuals,
+        mesh_morphs: Option<&[&str]>,
+        settings: NmSettings,
+        avatar: &str,
+    ) -> Self {
+        let mesh_warning = mesh_morphs.and_then(|mesh| {
+            let missing: Vec<&str> = defs
+                .mesh_morph_names()
+                .into_iter()
+                .filter(|n| !mesh.contains(n))
+                .collect();
+            (!missing.is_empty()).then(|| {
+                format!(
+                    "the avatar's mesh lacks {} morph(s) that nonmanuals.xml names, their channels have no visible effect: {}",
+                    missing.len(),
+                    missing.join(" ")
+                )
+            })
+        });
+        Self {
+            cas_ids: defs.cas_morph_ids(),
+            defs,
+            settings,
+            mesh_warning,
+            avatar: avatar.to_string(),
+        }
+    }
+
+    /// Adds the nonmanuals of `doc` to `clip` (made by manual synthesis of the same document
+    /// on this avatar, with `failures` the signs it skipped). Warnings are also logged.
+    pub fn apply(&self, clip: &mut Clip, doc: &Document, failures: &[SignFailure]) -> NonmanualReport {
+        let report = apply_prepared(clip, doc, self, failures);
+        for w in &report.warnings {
+            tracing::warn!("{}: {w}", self.avatar);
+        }
+        report
+    }
+}
+
 /// Adds the nonmanuals of `doc` to `clip` (made by manual synthesis of the same document on
-/// `avatar`, with `failures` the signs it skipped). Warnings are also logged.
+/// `avatar`, with `failures` the signs it skipped). Warnings are also logged. To animate many
+/// documents, prepare the avatar once with [`NonmanualRig::new`].
 pub fn apply(
     clip: &mut Clip,
     doc: &Document,
     avatar: &Avatar,
     failures: &[SignFailure],
 ) -> NonmanualReport {
-    let mesh = avatar.mesh_morph_names();
-    let settings = NmSettings::from_config(&avatar.config);
-    let report = apply_with(
-        clip,
-        doc,
-        &avatar.nonmanuals,
-        Some(&mesh),
-        &settings,
-        failures,
-    );
-    for w in &report.warnings {
-        tracing::warn!("{}: {w}", avatar.name);
-    }
-    report
+    NonmanualRig::new(avatar).apply(clip, doc, failures)
 }
 
 /// [`apply`] on parts: the avatar's definitions, the names of its mesh morphs (`None`: do not
@@ -138,6 +190,17 @@ pub fn apply_with(
     settings: &NmSettings,
     failures: &[SignFailure],
 ) -> NonmanualReport {
+    let prepared = NonmanualRig::from_parts(defs.clone(), mesh_morphs, settings.clone(), "");
+    apply_prepared(clip, doc, &prepared, failures)
+}
+
+fn apply_prepared(
+    clip: &mut Clip,
+    doc: &Document,
+    rig: &NonmanualRig,
+    failures: &[SignFailure],
+) -> NonmanualReport {
+    let (defs, settings) = (&rig.defs, &rig.settings);
     let mut report = NonmanualReport::default();
     let performed: Vec<_> = doc
         .signs
@@ -240,20 +303,9 @@ pub fn apply_with(
     let all: Vec<Envelope> = placed.into_iter().flatten().collect();
 
     let times = key_times(clip.duration, settings.key_rate, &all);
-    clip.morphs = morph_tracks(defs, &all, &times);
-    if let Some(mesh) = mesh_morphs {
-        let missing: Vec<&str> = defs
-            .mesh_morph_names()
-            .into_iter()
-            .filter(|n| !mesh.contains(n))
-            .collect();
-        if !missing.is_empty() {
-            report.warnings.push(format!(
-                "the avatar's mesh lacks {} morph(s) that nonmanuals.xml names, their channels have no visible effect: {}",
-                missing.len(),
-                missing.join(" ")
-            ));
-        }
+    clip.morphs = morph_tracks(&rig.cas_ids, &all, &times);
+    if let Some(w) = &rig.mesh_warning {
+        report.warnings.push(w.clone());
     }
     let pseudo: Vec<&Envelope> = all.iter().filter(|e| is_pseudomorph(&e.name)).collect();
     pose::apply_pseudomorphs(clip, &pseudo, &times);
@@ -317,9 +369,8 @@ fn key_times(duration: f32, rate: f32, envs: &[Envelope]) -> Vec<f32> {
 }
 
 /// One weight track per CAS morph channel: the sum of every envelope of that channel.
-fn morph_tracks(defs: &Nonmanuals, envs: &[Envelope], times: &[f32]) -> Vec<MorphTrack> {
-    defs.cas_morph_ids()
-        .into_iter()
+fn morph_tracks(ids: &[String], envs: &[Envelope], times: &[f32]) -> Vec<MorphTrack> {
+    ids.iter()
         .map(|id| {
             let mine: Vec<&Envelope> = envs
                 .iter()
@@ -334,7 +385,10 @@ fn morph_tracks(defs: &Nonmanuals, envs: &[Envelope], times: &[f32]) -> Vec<Morp
                     .collect();
                 compress_f32(times, &vals)
             };
-            MorphTrack { morph: id, weight }
+            MorphTrack {
+                morph: id.clone(),
+                weight,
+            }
         })
         .collect()
 }
