@@ -105,13 +105,7 @@ pub fn run(args: AnimateArgs) -> anyhow::Result<ExitCode> {
                 any_failed = true;
             }
         }
-        let mut synth = signcast_synth::synthesize_with(&parsed.document, &rig, &options);
-        signcast_synth::nonmanual::apply(
-            &mut synth.clip,
-            &parsed.document,
-            &avatar,
-            &synth.failures,
-        );
+        let synth = signcast_synth::synthesize_with(&parsed.document, &rig, &options);
         report_failures(input, &parsed.document, &synth, &mut any_failed);
         match (args.format, &args.corpus_out) {
             (Format::Null, _) => {

@@ -32,7 +32,7 @@ pub fn default_avatar_dir() -> anyhow::Result<PathBuf> {
 }
 
 /// Load avatar `name` from `avatar_dir` (default: the built-in folder) over its COMMON config
-/// (`common`, default DIR/COMMON/config.xml) and prepare it for synthesis. Returns the avatar,
+/// (`common`, default DIR/COMMON/config.xml) and prepare it for synthesis (manual and nonmanual). Returns the avatar,
 /// its rig and its folder.
 pub fn load_for_synthesis(
     avatar_dir: Option<&Path>,
@@ -49,7 +49,7 @@ pub fn load_for_synthesis(
         .unwrap_or_else(|| avatar_dir.join("COMMON").join("config.xml"));
     let avatar = Avatar::load(&dir, Some(&common))
         .with_context(|| format!("loading avatar {}", dir.display()))?;
-    let rig = Rig::new(&avatar.asd, &avatar.config)
+    let rig = Rig::from_avatar(&avatar)
         .with_context(|| format!("preparing avatar {} for synthesis", dir.display()))?;
     Ok((avatar, rig, dir))
 }

@@ -53,7 +53,7 @@ impl AvatarEntry {
             })
             .collect();
         let morphs = avatar.cas_morph_ids();
-        let rig = signcast_synth::Rig::new(&avatar.asd, &avatar.config).map_err(|e| e.to_string());
+        let rig = signcast_synth::Rig::from_avatar(&avatar).map_err(|e| e.to_string());
         Self {
             name,
             avatar,
