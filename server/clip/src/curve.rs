@@ -36,17 +36,26 @@ impl Interpolate for Quat {
 
 /// A curve of keys at strictly increasing times (seconds), linearly interpolated and held
 /// constant before the first and after the last key.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Curve<T> {
     times: Vec<f32>,
     values: Vec<T>,
 }
 
+/// Equal keys (a constant curve equals a one-key curve at 0 with the same value).
+impl<T: Interpolate + PartialEq> PartialEq for Curve<T> {
+    fn eq(&self, other: &Self) -> bool {
+        self.times() == other.times() && self.values == other.values
+    }
+}
+
 impl<T: Interpolate> Curve<T> {
     /// A curve with one value for all time.
     pub fn constant(value: T) -> Self {
+        // No key times stored (a clip has many constant tracks; an empty Vec does not
+        // allocate): `times()` reads as the single key at 0.
         Self {
-            times: vec![0.0],
+            times: Vec::new(),
             values: vec![value],
         }
     }
@@ -73,7 +82,11 @@ impl<T: Interpolate> Curve<T> {
 
     /// Key times in seconds.
     pub fn times(&self) -> &[f32] {
-        &self.times
+        if self.times.is_empty() {
+            &[0.0]
+        } else {
+            &self.times
+        }
     }
 
     /// Key values, one per time.
@@ -83,7 +96,7 @@ impl<T: Interpolate> Curve<T> {
 
     /// True when the curve has a single key (it never changes).
     pub fn is_constant(&self) -> bool {
-        self.times.len() == 1
+        self.times.len() <= 1
     }
 
     /// The value at time `t` (seconds).
@@ -98,7 +111,7 @@ impl<T: Interpolate> Curve<T> {
     #[inline]
     pub fn sample_from(&self, t: f32, cursor: &mut usize) -> T {
         let n = self.times.len();
-        if n == 1 {
+        if n <= 1 {
             return self.values[0];
         }
         let mut next = (*cursor).min(n);
@@ -129,7 +142,7 @@ impl<T: Interpolate> Curve<T> {
 
     /// Time of the last key.
     pub fn end(&self) -> f32 {
-        self.times[self.times.len() - 1]
+        self.times.last().copied().unwrap_or(0.0)
     }
 }
 

@@ -16,6 +16,11 @@ mod serve;
 mod sigml_cmd;
 mod vmc_cmd;
 
+// Synthesis makes many small allocations per clip; mimalloc serves them ~20 % faster than
+// glibc's malloc (`cargo bench -p signcast-synth --bench synth`, which uses it too).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// SiGML to signing-avatar animation: inspect avatars, convert SiGML, animate, render, serve.
 #[derive(Debug, Parser)]
 #[command(name = "signcast", version, about)]

@@ -10,20 +10,21 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use signcast_avatar::Avatar;
+
+// The allocator the signcast binary uses, so the figures are the binary's.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use signcast_synth::{Options, Rig, synthesize_with};
 
-/// Process CPU time (user + system) in seconds, from /proc; wall time where unavailable.
+/// CPU time of this (single-threaded) benchmark in seconds: the main thread's run time in
+/// nanoseconds from /proc/self/schedstat (finer than /proc/self/stat's 10 ms ticks), wall
+/// time where unavailable.
 fn cpu_seconds(start: Instant) -> f64 {
-    let ticks = std::fs::read_to_string("/proc/self/stat")
+    std::fs::read_to_string("/proc/self/schedstat")
         .ok()
-        .and_then(|s| {
-            let rest = s.rsplit_once(')')?.1.to_string();
-            let f: Vec<&str> = rest.split_whitespace().collect();
-            let u: f64 = f.get(11)?.parse().ok()?;
-            let k: f64 = f.get(12)?.parse().ok()?;
-            Some(u + k)
-        });
-    ticks.map_or_else(|| start.elapsed().as_secs_f64(), |t| t / 100.0)
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or_else(|| start.elapsed().as_secs_f64(), |ns| ns / 1e9)
 }
 
 fn main() {
@@ -146,7 +147,7 @@ fn main() {
         .iter()
         .map(|d| synthesize_with(d, &rig, &options).clip)
         .collect();
-    let passes = if runs("c") { 10 } else { 0 };
+    let passes = if runs("c") { 40 } else { 0 };
     let t = Instant::now();
     let c0 = cpu_seconds(t);
     let mut frames = 0usize;
