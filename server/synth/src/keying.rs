@@ -189,7 +189,11 @@ impl Warp {
 
     fn inverse(&self, tau: f32) -> f32 {
         // The first grid point past tau, then back along that cell's rate.
-        let i = self.at.partition_point(|&a| a <= tau).clamp(1, self.rate.len()) - 1;
+        let i = self
+            .at
+            .partition_point(|&a| a <= tau)
+            .clamp(1, self.rate.len())
+            - 1;
         let t = i as f32 * self.step + (tau - self.at[i]) / self.rate[i];
         t.clamp(0.0, self.end)
     }
@@ -206,7 +210,7 @@ impl Warp {
             let (a, b) = (keyed.wrists[k - 1], keyed.wrists[k]);
             let step = (b[0] - a[0]).length().max((b[1] - a[1]).length());
             let speed = step / dt;
-            if !(speed > limit) || !speed.is_finite() {
+            if !speed.is_finite() || speed <= limit {
                 continue;
             }
             // A little more than needed, so that one more pass rarely is.
@@ -283,7 +287,10 @@ mod tests {
         assert!((w.forward(0.5) - 0.5).abs() < 1e-6);
         w.rate[10] = 3.0;
         w.integrate();
-        assert!((w.forward(1.0) - 1.08).abs() < 1e-5, "one 40 ms cell 3x slower");
+        assert!(
+            (w.forward(1.0) - 1.08).abs() < 1e-5,
+            "one 40 ms cell 3x slower"
+        );
         for i in 0..=100 {
             let t = i as f32 / 100.0;
             assert!((w.inverse(w.forward(t)) - t).abs() < 1e-5, "t {t}");
@@ -335,7 +342,11 @@ mod tests {
         let clip = build_clip(&rig, &tl, 25.0);
         // 60 cm at <= 3.4 m/s takes >= 0.176 s instead of 0.04 s.
         assert!(clip.duration > 1.13, "duration {}", clip.duration);
-        assert!(clip.duration < 1.3, "only the fast stretch is slowed: {}", clip.duration);
+        assert!(
+            clip.duration < 1.3,
+            "only the fast stretch is slowed: {}",
+            clip.duration
+        );
         assert!((clip.signs[0].end - 0.48).abs() < 0.045, "{:?}", clip.signs);
         assert!((clip.signs[1].end - clip.duration).abs() < 1e-5);
         let sk = &rig.sk;
