@@ -56,7 +56,10 @@ fn nonmanuals_reach_the_clip_the_service_sends() {
 
     let (plain_peak, plain_moving) = animate(&server, &sign(""));
     assert!(plain_peak < 1e-6, "no nonmanual, no morph: {plain_peak}");
-    assert!(!plain_moving.iter().any(|b| b == "HEAD"), "{plain_moving:?}");
+    assert!(
+        !plain_moving.iter().any(|b| b == "HEAD"),
+        "{plain_moving:?}"
+    );
 
     let (peak, moving) = animate(
         &server,

@@ -159,7 +159,12 @@ impl NonmanualRig {
 
     /// Adds the nonmanuals of `doc` to `clip` (made by manual synthesis of the same document
     /// on this avatar, with `failures` the signs it skipped). Warnings are also logged.
-    pub fn apply(&self, clip: &mut Clip, doc: &Document, failures: &[SignFailure]) -> NonmanualReport {
+    pub fn apply(
+        &self,
+        clip: &mut Clip,
+        doc: &Document,
+        failures: &[SignFailure],
+    ) -> NonmanualReport {
         let report = apply_prepared(clip, doc, self, failures);
         for w in &report.warnings {
             tracing::warn!("{}: {w}", self.avatar);
