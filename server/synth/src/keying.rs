@@ -232,7 +232,7 @@ impl Warp {
 
 /// A curve through the keys, constant when nothing moves, with keys dropped where their
 /// neighbours interpolate them closely (sampling stays cheap).
-fn compress(times: &[f32], vals: Vec<Quat>, fallback: Quat) -> Curve<Quat> {
+pub(crate) fn compress(times: &[f32], vals: Vec<Quat>, fallback: Quat) -> Curve<Quat> {
     let Some(&first) = vals.first() else {
         return Curve::constant(fallback);
     };

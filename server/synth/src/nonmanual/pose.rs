@@ -119,14 +119,16 @@ pub fn apply_pseudomorphs(clip: &mut Clip, envs: &[&Envelope], times: &[f32]) {
             let mut t: Vec<f32> = times.iter().chain(old.times()).copied().collect();
             t.sort_by(f32::total_cmp);
             t.dedup_by(|a, b| (*a - *b).abs() < 1e-5);
+            let mut cursor = 0;
             let vals: Vec<Quat> = t
                 .iter()
                 .map(|&t| {
                     let d = delta(t);
+                    let was = old.sample_from(t, &mut cursor);
                     if post {
-                        (old.sample(t) * d).normalize()
+                        (was * d).normalize()
                     } else {
-                        (d.inverse() * old.sample(t)).normalize()
+                        (d.inverse() * was).normalize()
                     }
                 })
                 .collect();
@@ -137,32 +139,7 @@ pub fn apply_pseudomorphs(clip: &mut Clip, envs: &[&Envelope], times: &[f32]) {
 
 /// A rotation curve with keys that their neighbours interpolate closely dropped.
 fn compress_quat(times: &[f32], vals: Vec<Quat>) -> Curve<Quat> {
-    let Some(&first) = vals.first() else {
-        return Curve::constant(Quat::IDENTITY);
-    };
-    if vals.iter().all(|q| q.dot(first).abs() > 1.0 - 1e-9) {
-        return Curve::constant(first);
-    }
-    let n = times.len().min(vals.len());
-    let mut kt = vec![times[0]];
-    let mut kv = vec![first];
-    for i in 1..n {
-        if i + 1 < n {
-            let (t0, q0) = (kt[kt.len() - 1], kv[kv.len() - 1]);
-            let s = (times[i] - t0) / (times[i + 1] - t0);
-            let b = if q0.dot(vals[i + 1]) < 0.0 {
-                -vals[i + 1]
-            } else {
-                vals[i + 1]
-            };
-            if q0.lerp(b, s).normalize().angle_between(vals[i]) < 2e-4 {
-                continue;
-            }
-        }
-        kt.push(times[i]);
-        kv.push(vals[i]);
-    }
-    Curve::new(kt, kv).unwrap_or_else(|_| Curve::constant(first))
+    crate::keying::compress(times, vals, Quat::IDENTITY)
 }
 
 #[cfg(test)]
