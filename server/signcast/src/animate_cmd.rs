@@ -185,6 +185,10 @@ fn report_failures(
         );
         *any_failed = true;
     }
+    // Performed in part: said, but not a failure.
+    for w in &synth.warnings {
+        eprintln!("{input}: warning: {w}");
+    }
 }
 
 pub(crate) fn read_input(input: &str) -> anyhow::Result<Vec<u8>> {

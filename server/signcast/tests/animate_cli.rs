@@ -207,3 +207,24 @@ fn vtt_and_bvh_outputs_on_the_default_avatar() {
     assert_eq!(frames, motion_lines);
     assert!(frames > 5, "{frames} frames at 10 fps");
 }
+
+/// A nonmanual code SiGML allows but the avatar does not define (the default avatar has no
+/// mouth gesture "D01"): the sign is performed without it, a warning names the sign and the
+/// code, and the run succeeds.
+#[test]
+fn an_undefined_nonmanual_is_a_warning_not_a_failure() {
+    let doc = "<sigml><hns_sign gloss=\"mouth\"><hamnosys_nonmanual><hnm_mouthgesture tag=\"D01\"/>\
+               </hamnosys_nonmanual><hamnosys_manual><hamflathand/><hamextfingeru/><hampalml/>\
+               <hamshoulders/><hammoveo/></hamnosys_manual></hns_sign></sigml>";
+    let out = run(&["--format", "null", "-"], doc.as_bytes());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let warning = stderr
+        .lines()
+        .find(|l| l.contains("warning:"))
+        .unwrap_or_else(|| panic!("no warning in {stderr:?}"));
+    assert!(
+        warning.contains("mouth") && warning.contains("D01"),
+        "{warning}"
+    );
+}

@@ -88,6 +88,9 @@ pub struct SignFailure {
 pub struct Synthesis {
     pub clip: Clip,
     pub failures: Vec<SignFailure>,
+    /// What was performed only in part (e.g. a nonmanual code the avatar does not define):
+    /// the clip has everything else. One line each, naming the sign.
+    pub warnings: Vec<String>,
 }
 
 /// Settings read from an avatar's merged config (COMMON's values where absent).
@@ -282,8 +285,13 @@ pub fn synthesize_with(doc: &Document, rig: &Rig, options: &Options) -> Synthesi
     }
     tl.duration = t;
     let mut clip = keying::build_clip(rig, &tl, options.fps);
-    if let Some(nm) = &rig.nonmanuals {
-        nm.apply(&mut clip, doc, &failures);
+    let warnings = match &rig.nonmanuals {
+        Some(nm) => nm.apply(&mut clip, doc, &failures).warnings,
+        None => Vec::new(),
+    };
+    Synthesis {
+        clip,
+        failures,
+        warnings,
     }
-    Synthesis { clip, failures }
 }

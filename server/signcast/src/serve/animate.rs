@@ -130,6 +130,9 @@ pub fn animate(avatar: &AvatarEntry, sigml: &[u8], limits: &Limits) -> Result<Cl
             message: format!("{:?}: {}", f.gloss, f.message),
         });
     }
+    for w in &synthesis.warnings {
+        tracing::warn!(avatar = %avatar.name, "performed in part: {w}");
+    }
     let clip = conform(synthesis.clip, avatar);
     if clip.duration.is_nan() || clip.duration > limits.max_clip_seconds {
         return Err(AnimateError::TooLong {

@@ -112,19 +112,22 @@ pub struct NonmanualRig {
     pub settings: NmSettings,
     cas_ids: Vec<String>,
     mesh_warning: Option<String>,
-    avatar: String,
 }
 
 impl NonmanualRig {
-    /// Prepares `avatar`'s nonmanuals.
+    /// Prepares `avatar`'s nonmanuals. What the avatar itself lacks (morphs its mesh does not
+    /// have) is logged here, once, not with every clip.
     pub fn new(avatar: &Avatar) -> Self {
         let mesh = avatar.mesh_morph_names();
-        Self::from_parts(
+        let rig = Self::from_parts(
             avatar.nonmanuals.clone(),
             Some(&mesh),
             NmSettings::from_config(&avatar.config),
-            &avatar.name,
-        )
+        );
+        if let Some(w) = &rig.mesh_warning {
+            tracing::warn!("avatar {}: {w}", avatar.name);
+        }
+        rig
     }
 
     /// Prepares definitions on their own; `mesh_morphs` as in [`apply_with`].
@@ -132,7 +135,6 @@ impl NonmanualRig {
         defs: Nonmanuals,
         mesh_morphs: Option<&[&str]>,
         settings: NmSettings,
-        avatar: &str,
     ) -> Self {
         let mesh_warning = mesh_morphs.and_then(|mesh| {
             let missing: Vec<&str> = defs
@@ -153,23 +155,19 @@ impl NonmanualRig {
             defs,
             settings,
             mesh_warning,
-            avatar: avatar.to_string(),
         }
     }
 
     /// Adds the nonmanuals of `doc` to `clip` (made by manual synthesis of the same document
-    /// on this avatar, with `failures` the signs it skipped). Warnings are also logged.
+    /// on this avatar, with `failures` the signs it skipped); returns what it could not do
+    /// for this document (the caller reports it).
     pub fn apply(
         &self,
         clip: &mut Clip,
         doc: &Document,
         failures: &[SignFailure],
     ) -> NonmanualReport {
-        let report = apply_prepared(clip, doc, self, failures);
-        for w in &report.warnings {
-            tracing::warn!("{}: {w}", self.avatar);
-        }
-        report
+        apply_prepared(clip, doc, self, failures, false)
     }
 }
 
@@ -182,7 +180,16 @@ pub fn apply(
     avatar: &Avatar,
     failures: &[SignFailure],
 ) -> NonmanualReport {
-    NonmanualRig::new(avatar).apply(clip, doc, failures)
+    let rig = NonmanualRig::from_parts(
+        avatar.nonmanuals.clone(),
+        Some(&avatar.mesh_morph_names()),
+        NmSettings::from_config(&avatar.config),
+    );
+    let report = apply_prepared(clip, doc, &rig, failures, true);
+    for w in &report.warnings {
+        tracing::warn!("{}: {w}", avatar.name);
+    }
+    report
 }
 
 /// [`apply`] on parts: the avatar's definitions, the names of its mesh morphs (`None`: do not
@@ -195,8 +202,8 @@ pub fn apply_with(
     settings: &NmSettings,
     failures: &[SignFailure],
 ) -> NonmanualReport {
-    let prepared = NonmanualRig::from_parts(defs.clone(), mesh_morphs, settings.clone(), "");
-    apply_prepared(clip, doc, &prepared, failures)
+    let prepared = NonmanualRig::from_parts(defs.clone(), mesh_morphs, settings.clone());
+    apply_prepared(clip, doc, &prepared, failures, true)
 }
 
 fn apply_prepared(
@@ -204,6 +211,7 @@ fn apply_prepared(
     doc: &Document,
     rig: &NonmanualRig,
     failures: &[SignFailure],
+    mesh_warning: bool,
 ) -> NonmanualReport {
     let (defs, settings) = (&rig.defs, &rig.settings);
     let mut report = NonmanualReport::default();
@@ -309,7 +317,7 @@ fn apply_prepared(
 
     let times = key_times(clip.duration, settings.key_rate, &all);
     clip.morphs = morph_tracks(&rig.cas_ids, &all, &times);
-    if let Some(w) = &rig.mesh_warning {
+    if let Some(w) = rig.mesh_warning.as_ref().filter(|_| mesh_warning) {
         report.warnings.push(w.clone());
     }
     let pseudo: Vec<&Envelope> = all.iter().filter(|e| is_pseudomorph(&e.name)).collect();
