@@ -14,7 +14,10 @@ use signcast_client::{Client, Decoded, Model, Rig, StreamDecoder, websocket_sess
 use signcast_proto::v1::{self, session_command::Command};
 
 fn built_in() -> Server {
-    Server::start(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../avatars"), &[])
+    Server::start(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../avatars"),
+        &[],
+    )
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
@@ -143,7 +146,10 @@ async fn websocket_session_enqueues_pauses_resumes_and_closes_when_idle() {
     }
     let end = end.unwrap();
     assert_eq!(end.reason, v1::end::Reason::Completed as i32, "{end:?}");
-    assert!(resumed, "the pause was acknowledged with a paused state, then resumed");
+    assert!(
+        resumed,
+        "the pause was acknowledged with a paused state, then resumed"
+    );
     assert_eq!(clips, 2, "the start SiGML and the enqueued one both play");
     assert_eq!(end.frames_sent as usize, frames);
 }
