@@ -112,6 +112,17 @@ pub enum HandPoint {
     Sites(Vec<String>),
 }
 
+/// The gap between the nearest points of the two hands placed either side of a central site
+/// in front of the body, by layer (measured on Animgen's output: about 7, 16 and 34 cm for
+/// close, ordinary and arm extended), as each hand's distance from the middle.
+pub fn central_gap(contact: Option<BodyContact>) -> f32 {
+    match contact {
+        Some(BodyContact::Close) => 0.035,
+        Some(BodyContact::Armextended) => 0.17,
+        _ => 0.08,
+    }
+}
+
 /// The layer of a contact: 0 close, 1 ordinary, 2 arm extended.
 fn layer(contact: Option<BodyContact>) -> f32 {
     match contact {
@@ -339,6 +350,13 @@ fn face_target(
         _ => Vec3::new(0.0, p.y, 0.0),
     };
     let normal = (p - centre).normalize_or_zero();
+    // Kept distances are measured horizontally out from the face (Animgen: a hand "close"
+    // to the chin is level with it, not below it), except under the chin.
+    let normal = if site == BodySite::Underchin {
+        normal
+    } else {
+        Vec3::new(normal.x, 0.0, normal.z).normalize_or_zero()
+    };
     let normal = if normal == Vec3::ZERO {
         Vec3::Z
     } else {

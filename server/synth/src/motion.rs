@@ -76,26 +76,50 @@ pub enum Item {
         start: HandPose,
         parts: Vec<Vec<Item>>,
     },
+    /// Contiguous items played backwards over the same span (the other hand of an
+    /// out-of-phase sign, sigml.md §3.1 `outofphase`).
+    Reversed {
+        t0: f32,
+        t1: f32,
+        items: Vec<Item>,
+    },
 }
 
 impl Item {
     pub fn start(&self) -> f32 {
         match self {
             Item::Stroke(s) => s.t0,
-            Item::Par { t0, .. } => *t0,
+            Item::Par { t0, .. } | Item::Reversed { t0, .. } => *t0,
         }
     }
 
     pub fn end(&self) -> f32 {
         match self {
             Item::Stroke(s) => s.t1,
-            Item::Par { t1, .. } => *t1,
+            Item::Par { t1, .. } | Item::Reversed { t1, .. } => *t1,
         }
     }
 
     pub fn eval(&self, t: f32) -> HandPose {
         match self {
             Item::Stroke(s) => s.eval(t),
+            Item::Reversed { t0, t1, items } => match (items.first(), items.last()) {
+                (Some(first), Some(last)) => {
+                    // The items' own span, played backwards over [t0, t1].
+                    let (a, b) = (first.start(), last.end());
+                    let u = if *t1 > *t0 + 1e-6 {
+                        ((t - *t0) / (*t1 - *t0)).clamp(0.0, 1.0)
+                    } else {
+                        1.0
+                    };
+                    eval_items(items, b - u * (b - a), &first.eval(a))
+                }
+                _ => HandPose {
+                    wrist: Vec3::ZERO,
+                    rot: Quat::IDENTITY,
+                    fingers: Vec::new(),
+                },
+            },
             Item::Par { start, parts, .. } => {
                 let mut pose = start.clone();
                 let inv = start.rot.inverse();
@@ -269,6 +293,21 @@ pub struct Planner<'a> {
     /// The other hand's timeline, planned first (the dominant hand aims at its sites when a
     /// target is a hand constellation).
     pub partner: Option<&'a [Item]>,
+    /// The hand is the passive non-dominant hand of a sign without `both_hands`: it performs
+    /// only its own parts of split motions, split configurations and split locations
+    /// (sigml.md §3.1) and otherwise holds still.
+    pub passive: bool,
+    /// Mirror movement directions out/in (`oi_symm`) and up/down (`ud_symm`).
+    pub mirror_oi: bool,
+    pub mirror_ud: bool,
+    /// Where the sign began (the middle of its first location): a later hand constellation
+    /// without a location of its own is made there.
+    pub home: Option<Vec3>,
+    /// Both hands articulate (`both_hands`).
+    pub both: bool,
+    /// Mirror the hand configuration left/right (the other hand of a two-handed sign, also
+    /// when its movements are parallel).
+    pub mirror_config: bool,
 }
 
 /// The state of a hand while its motions are planned.
@@ -280,12 +319,26 @@ pub struct State {
 
 impl Planner<'_> {
     fn dir(&self, code: &str) -> Vec3 {
-        let v = orientation::direction(code).unwrap_or(Vec3::Z);
+        let mut v = orientation::direction(code).unwrap_or(Vec3::Z);
         if self.mirror {
-            orientation::mirror(v)
-        } else {
-            v
+            v = orientation::mirror(v);
         }
+        // `oi_symm` / `ud_symm` (sigml.md §3.1): the other hand's movements are mirrored in
+        // the out/in (up/down) direction too (measured on `criticize`: one hand moves out
+        // while the other moves in).
+        if self.mirror_oi {
+            v.z = -v.z;
+        }
+        if self.mirror_ud {
+            v.y = -v.y;
+        }
+        v
+    }
+
+    /// Whether the written directions are mirrored an odd number of times (a circle then
+    /// turns the other way round its mirrored axis).
+    fn flips_odd(&self) -> bool {
+        self.mirror ^ self.mirror_oi ^ self.mirror_ud
     }
 
     fn straight_size(&self, size: Option<Size>) -> f32 {
@@ -359,6 +412,13 @@ impl Planner<'_> {
         let dur = self.duration(m);
         let t0 = *t;
         let t1 = t0 + dur;
+        if self.passive && !motions_split(std::slice::from_ref(m)) && !targets_split(m) {
+            // Nothing here addresses the passive hand: it holds while the other one moves.
+            let to = st.pose.clone();
+            self.push(out, st, t0, t1, to, Path::Line, Profile::Linear);
+            *t = t1;
+            return;
+        }
         match &m.kind {
             MotionKind::Directed(d) => {
                 let to = self.directed_end(d, &st.pose);
@@ -452,7 +512,13 @@ impl Planner<'_> {
                     nondominant
                 };
                 let inner = Planner {
-                    mirror: self.mirror && self.hand == Hand::Nondominant && !self.literal_split,
+                    // Split parts are written for each hand literally (sigml.md §3.1: the
+                    // other hand copies the dominant one "unless split elements say
+                    // otherwise"; measured on `acting`).
+                    mirror: false,
+                    passive: false,
+                    mirror_oi: false,
+                    mirror_ud: false,
                     ..self.clone_ref()
                 };
                 let mut tt = t0;
@@ -504,15 +570,29 @@ impl Planner<'_> {
                 let start = st.pose.clone();
                 let mut cfg = st.cfg.clone();
                 let mut tmp = cfg.clone();
-                let changed = posture::apply_items(&mut tmp, hand_configs, self.hand);
+                let changed = if self.passive {
+                    posture::apply_split_items(&mut tmp, hand_configs, self.hand)
+                } else {
+                    posture::apply_items(&mut tmp, hand_configs, self.hand)
+                };
                 if changed {
                     cfg = tmp;
                 }
-                let mirror_cfg = self.mirror
+                // A hand whose orientation was written literally (split) stays literal until a
+                // shared orientation is given for both hands.
+                let shared_orientation = hand_configs.iter().any(|i| {
+                    matches!(i, signcast_sigml::document::HandConfigItem::Both(c)
+                        if c.extfidir.is_some() || c.palmor.is_some())
+                });
+                let mirror_cfg = (self.mirror || self.mirror_config)
                     && !(self.literal_split
                         && self.hand == Hand::Nondominant
-                        && posture::has_split(hand_configs));
-                let rot = posture::hand_rotation(self.sk, self.hand, &cfg, mirror_cfg);
+                        && (posture::has_split(hand_configs) || !shared_orientation));
+                let rot = if mirror_cfg && !self.mirror {
+                    posture::hand_rotation_parallel(self.sk, self.hand, &cfg)
+                } else {
+                    posture::hand_rotation(self.sk, self.hand, &cfg, mirror_cfg)
+                };
                 let fingers = posture::finger_rotations(self.shaper, self.hand, &cfg);
                 // Inner motion first, from the current pose.
                 let mut sub = State {
@@ -553,19 +633,82 @@ impl Planner<'_> {
                     }
                     _ => None,
                 };
-                let target_wrist =
-                    match meet.or_else(|| location.as_ref().and_then(|l| self.target_of(l))) {
-                        Some(target) => self.wrist_for(&target, rot, &fingers, &cfg),
-                        None => {
-                            // Halfway between keeping the wrist and keeping the palm centre.
-                            let palm_before = self.palm_world(&inner_end);
-                            let mut p = inner_end.clone();
-                            p.rot = rot;
-                            p.fingers = fingers.clone();
-                            let keep_palm = palm_before - (self.palm_world(&p) - p.wrist);
-                            inner_end.wrist.lerp(keep_palm, POSTURE_PIVOT)
+                // The other hand of a two-handed constellation puts its own site (the first
+                // of the pair) at the constellation's location, or, without one, back where
+                // the sign began (measured on `boat`: the hands come back down to meet; with
+                // neither sites nor a location the hands stay apart, as in `carrom`).
+                let meet = meet.or_else(|| match location {
+                    Some(Location::Constellation(c))
+                        if self.hand == Hand::Nondominant
+                            && !self.passive
+                            && (c.sites.is_some() || c.location.is_some()) =>
+                    {
+                        let point = c
+                            .location
+                            .as_ref()
+                            .map(|b| {
+                                let mut b = b.clone();
+                                if b.location
+                                    == Some(signcast_sigml::document::BodySite::Shouldertop)
+                                    && b.side.is_none()
+                                {
+                                    b.location =
+                                        Some(signcast_sigml::document::BodySite::Shoulders);
+                                }
+                                location::body_target(self.sk, self.rest, self.space, &b).point
+                            })
+                            .or(self.home)?;
+                        let gap = if c.contact == Some(signcast_sigml::document::HandContact::Close)
+                        {
+                            0.02
+                        } else {
+                            0.0
+                        };
+                        Some(Target {
+                            point: point + Vec3::new(gap, 0.0, 0.0),
+                            hand_point: match &c.sites {
+                                Some((a, _)) => HandPoint::Sites(location::hand_sites(a)),
+                                None => HandPoint::Palm,
+                            },
+                        })
+                    }
+                    _ => None,
+                });
+                let target_wrist = match meet.or_else(|| {
+                    location
+                        .as_ref()
+                        .filter(|l| !self.passive || matches!(l, Location::Split { .. }))
+                        .and_then(|l| self.target_of(l))
+                }) {
+                    Some(target) => {
+                        let mut w = self.wrist_for(&target, rot, &fingers, &cfg);
+                        if let Some(Location::BodyArm(b)) = location
+                            && self.both
+                            && b.side.is_none()
+                            && target.hand_point == HandPoint::Palm
+                        {
+                            // Both hands at a central site in front of the body: either side
+                            // of the middle, as for a sign's first location.
+                            let toward = if self.hand == Hand::Dominant {
+                                1.0
+                            } else {
+                                -1.0
+                            };
+                            let reach = self.reach_along(rot, &fingers, Vec3::X * toward);
+                            w.x = -toward * (location::central_gap(b.contact) + reach);
                         }
-                    };
+                        w
+                    }
+                    None => {
+                        // Halfway between keeping the wrist and keeping the palm centre.
+                        let palm_before = self.palm_world(&inner_end);
+                        let mut p = inner_end.clone();
+                        p.rot = rot;
+                        p.fingers = fingers.clone();
+                        let keep_palm = palm_before - (self.palm_world(&p) - p.wrist);
+                        inner_end.wrist.lerp(keep_palm, POSTURE_PIVOT)
+                    }
+                };
                 let fix = HandPose {
                     wrist: start.wrist + (target_wrist - inner_end.wrist),
                     rot: rot * inner_end.rot.inverse() * start.rot,
@@ -616,6 +759,12 @@ impl Planner<'_> {
             mirror: self.mirror,
             literal_split: self.literal_split,
             partner: self.partner,
+            passive: self.passive,
+            mirror_oi: self.mirror_oi,
+            mirror_ud: self.mirror_ud,
+            home: self.home,
+            both: self.both,
+            mirror_config: self.mirror_config,
         }
     }
 
@@ -735,7 +884,14 @@ impl Planner<'_> {
                 } else {
                     v
                 };
-                perpendicular(axis, orientation::compass(axis) * v)
+                let p = perpendicular(axis, orientation::compass(axis) * v);
+                if axis.y > 0.9 {
+                    // About the vertical the clock is read from above with "up" away from
+                    // the body (measured on `class`: start "d" is the side nearest the chest).
+                    Vec3::new(p.x, p.y, -p.z)
+                } else {
+                    p
+                }
             }
             None => {
                 let toward = if self.mirror { Vec3::NEG_X } else { Vec3::X };
@@ -759,7 +915,7 @@ impl Planner<'_> {
         }
         Path::Circle {
             centre: from.wrist - start_dir * radius,
-            axis: if self.mirror { -axis } else { axis },
+            axis: if self.flips_odd() { -axis } else { axis },
             angle,
         }
     }
@@ -812,9 +968,9 @@ impl Planner<'_> {
             _ => None,
         }?;
         let mut t = location::body_target(self.sk, self.rest, self.space, &body);
-        if self.mirror
-            || (self.hand == Hand::Nondominant && matches!(loc, Location::Constellation(_)))
-        {
+        // A constellation's location is one place for the pair of hands (measured on `eid`:
+        // both hands go to the right shoulder); other locations mirror for the other hand.
+        if self.mirror && !matches!(loc, Location::Constellation(_)) {
             t.point.x = -t.point.x;
         }
         Some(t)
@@ -854,6 +1010,25 @@ impl Planner<'_> {
             return Vec3::ZERO;
         }
         pts.iter().copied().sum::<Vec3>() / pts.len() as f32
+    }
+
+    /// How far the hand reaches along `dir` from its wrist (the largest projection of any of
+    /// its sites, the wrist itself included), with the given rotation and finger rotations.
+    pub fn reach_along(&self, rot: Quat, fingers: &[Quat], dir: Vec3) -> f32 {
+        let arm = &self.sk.arms[self.hand.index()];
+        let mut local = self.sk.bind.clone();
+        for (&j, &q) in arm.fingers.iter().zip(fingers) {
+            if let Some(slot) = local.get_mut(j) {
+                *slot = q;
+            }
+        }
+        let prefix = format!("H-{}", self.hand.letter());
+        self.sk
+            .site_names(&prefix)
+            .iter()
+            .filter_map(|n| self.sk.site_in_frame(&local, arm.wrist, n))
+            .map(|p| (rot * p).dot(dir))
+            .fold(0.0_f32, f32::max)
     }
 
     fn palm_world(&self, pose: &HandPose) -> Vec3 {
@@ -951,9 +1126,34 @@ fn returns_to_start(m: &Motion) -> bool {
     match &m.kind {
         MotionKind::Circular(c) => c.end.is_none() || c.end == c.start,
         MotionKind::Wrist { .. } | MotionKind::Fingerplay { .. } | MotionKind::NoMotion => true,
-        MotionKind::Par(ms) | MotionKind::Seq(ms) => ms.iter().all(returns_to_start),
+        MotionKind::Par(ms) => ms.iter().all(returns_to_start),
+        MotionKind::Seq(ms) => {
+            ms.iter().all(returns_to_start) || net_offset(m).is_some_and(|v| v.length() < 0.25)
+        }
         MotionKind::Split { dominant, .. } => returns_to_start(dominant),
         _ => false,
+    }
+}
+
+/// The net displacement of straight movements, in medium move sizes (`None` when some part
+/// is not a straight movement): out and back in again sums to zero.
+fn net_offset(m: &Motion) -> Option<Vec3> {
+    let size = |s: Option<Size>| match s {
+        Some(Size::Small) => 0.4,
+        Some(Size::Big) => 1.6,
+        None => 1.0,
+    };
+    match &m.kind {
+        MotionKind::Directed(d) => {
+            let mut v = orientation::direction(d.direction.code())? * size(d.size);
+            if let Some(second) = d.second_direction {
+                let w = orientation::direction(second.code())? * size(d.second_size.or(d.size));
+                v = (v + w) * 0.5;
+            }
+            Some(v)
+        }
+        MotionKind::Seq(ms) => ms.iter().map(net_offset).sum(),
+        _ => None,
     }
 }
 
@@ -976,4 +1176,36 @@ fn perpendicular(axis: Vec3, v: Vec3) -> Vec3 {
     }
     let alt = if axis.y.abs() < 0.9 { Vec3::Y } else { Vec3::Z };
     (alt - axis * alt.dot(axis)).normalize_or_zero()
+}
+
+/// Whether a motion's split parts address the hands separately (a split motion somewhere
+/// inside it).
+pub fn motions_split(ms: &[Motion]) -> bool {
+    ms.iter().any(|m| match &m.kind {
+        MotionKind::Split { .. } => true,
+        MotionKind::Par(v) | MotionKind::Seq(v) => motions_split(v),
+        MotionKind::Repeat { motion, .. } | MotionKind::Target { motion, .. } => {
+            motions_split(std::slice::from_ref(motion))
+        }
+        _ => false,
+    })
+}
+
+/// Whether a motion has a target with a split configuration or a split location (a change
+/// of the non-dominant hand of a sign without `both_hands`).
+fn targets_split(m: &Motion) -> bool {
+    match &m.kind {
+        MotionKind::Target {
+            motion,
+            hand_configs,
+            location,
+        } => {
+            posture::has_split(hand_configs)
+                || matches!(location, Some(Location::Split { .. }))
+                || targets_split(motion)
+        }
+        MotionKind::Par(v) | MotionKind::Seq(v) => v.iter().any(targets_split),
+        MotionKind::Repeat { motion, .. } => targets_split(motion),
+        _ => false,
+    }
 }

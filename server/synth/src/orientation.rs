@@ -48,10 +48,30 @@ pub fn compass(finger: Vec3) -> Quat {
     Quat::from_rotation_arc(Vec3::Z, f)
 }
 
+/// The compass of the palm for a finger direction: as [`compass`], except that a direction
+/// between vertical and sideways (`ul`, `dr`, …) tilts the sideways direction's compass up or
+/// down (measured: Animgen's palm for `extfidir="ul" palmor="d"` faces down-left, square to
+/// the fingers in the body's plane as for `l`; the shortest rotation from out would turn it
+/// 45° about the fingers).
+fn palm_compass(finger: Vec3) -> Quat {
+    let f = finger.normalize_or_zero();
+    if f.z.abs() < 1e-4 && f.y.abs() > 1e-3 && f.x.abs() > 1e-3 {
+        let sideways = Vec3::new(f.x.signum(), 0.0, 0.0);
+        return Quat::from_rotation_arc(sideways, f) * compass(sideways);
+    }
+    if f.z < -1e-3 && f.z > -0.9999 {
+        // Directions pointing in (`ui`, `di`, …) tilt the compass of `i` (measured: the palm
+        // of `extfidir="ui" palmor="u"` faces up and out; the shortest rotation from out
+        // would flip it).
+        return Quat::from_rotation_arc(Vec3::NEG_Z, f) * compass(Vec3::NEG_Z);
+    }
+    compass(f)
+}
+
 /// The world direction the palm faces, for a finger direction and a palm code given in the
 /// out-pointing compass (see the module comment). The result is orthogonal to `finger`.
 pub fn palm_direction(finger: Vec3, palm_code_vec: Vec3) -> Vec3 {
-    let p = compass(finger) * palm_code_vec;
+    let p = palm_compass(finger) * palm_code_vec;
     let f = finger.normalize_or_zero();
     let p = (p - f * p.dot(f)).normalize_or_zero();
     if p == Vec3::ZERO {
@@ -121,6 +141,21 @@ mod tests {
         assert!(close(palm_direction(Vec3::X, Vec3::X), Vec3::NEG_Z));
         // Fingers in: up stays up.
         assert!(close(palm_direction(Vec3::NEG_Z, Vec3::Y), Vec3::Y));
+    }
+
+    #[test]
+    fn diagonal_and_inward_fingers_keep_animgens_palm_frames() {
+        let ul = direction("ul").unwrap();
+        let d = direction("d").unwrap();
+        // Up-left fingers, palm "down": square to the fingers in the body's plane.
+        let p = palm_direction(ul, d);
+        assert!(close(p, Vec3::new(1.0, -1.0, 0.0).normalize()), "{p}");
+        // Up-in fingers, palm "up": up and away from the body.
+        let ui = direction("ui").unwrap();
+        let p = palm_direction(ui, direction("u").unwrap());
+        assert!(close(p, Vec3::new(0.0, 1.0, 1.0).normalize()), "{p}");
+        // Other directions are unchanged: fingers up, palm up faces the body.
+        assert!(close(palm_direction(Vec3::Y, Vec3::Y), Vec3::NEG_Z));
     }
 
     #[test]

@@ -121,6 +121,17 @@ pub fn apply_items(base: &mut HandConfig, items: &[HandConfigItem], hand: Hand) 
     any
 }
 
+/// Apply only the split configuration items for `hand` (the passive hand of a one-handed
+/// sign ignores shared items). Returns whether any item addressed this hand.
+pub fn apply_split_items(base: &mut HandConfig, items: &[HandConfigItem], hand: Hand) -> bool {
+    let split: Vec<HandConfigItem> = items
+        .iter()
+        .filter(|i| matches!(i, HandConfigItem::Split { .. }))
+        .cloned()
+        .collect();
+    apply_items(base, &split, hand)
+}
+
 /// Whether the configuration items give the non-dominant hand a split configuration of its
 /// own (directions literal instead of mirrored).
 pub fn has_split(items: &[HandConfigItem]) -> bool {
@@ -148,6 +159,25 @@ pub fn hand_rotation(sk: &Skeleton, hand: Hand, cfg: &HandConfig, mirror: bool) 
         finger = orientation::mirror(finger);
         palm = orientation::mirror(palm);
     }
+    orientation::hand_rotation(finger, palm, sk.arms[hand.index()].palm_local)
+}
+
+/// The world rotation of the other hand in a two-handed sign whose hands are parallel (no
+/// `lr_symm`): the fingers point the written way, the palm faces the mirrored way as far as
+/// that allows (measured: `spelling`'s palms face each other, `chase`'s hands both point
+/// left with the palms down).
+pub fn hand_rotation_parallel(sk: &Skeleton, hand: Hand, cfg: &HandConfig) -> Quat {
+    let finger = dir_of(
+        cfg.extfidir.map(|d| d.code()),
+        cfg.second_extfidir.map(|d| d.code()),
+    )
+    .unwrap_or(Vec3::Z);
+    let palm_code = dir_of(
+        cfg.palmor.map(|d| d.code()),
+        cfg.second_palmor.map(|d| d.code()),
+    )
+    .unwrap_or(Vec3::NEG_Y);
+    let palm = orientation::mirror(orientation::palm_direction(finger, palm_code));
     orientation::hand_rotation(finger, palm, sk.arms[hand.index()].palm_local)
 }
 

@@ -90,8 +90,11 @@ fn plan_manual(
         m.location,
         Some(Location::Split { .. }) | Some(Location::Constellation(_)) | Some(Location::Hand(_))
     );
-    let nd_active = both || has_split_cfg || two_handed_loc || motions_split(&m.motions);
-    let mirror_nd = both && m.hands.lr_symm && !split_orients(&m.hand_configs);
+    let nd_active = both || has_split_cfg || two_handed_loc || motion::motions_split(&m.motions);
+    // The other hand's configuration mirrors in every two-handed sign, also a parallel one
+    // (measured: `spelling`, `worry`, `chair` without `lr_symm` have the palms facing each
+    // other); only its movements stay parallel there.
+    let mirror_nd = both && !split_orients(&m.hand_configs);
 
     // Configurations.
     let mut cfg = [HandConfig::default(), HandConfig::default()];
@@ -111,7 +114,11 @@ fn plan_manual(
     let mirror = [false, mirror_nd];
     let rot = [
         posture::hand_rotation(&rig.sk, Hand::Dominant, &cfg[0], false),
-        posture::hand_rotation(&rig.sk, Hand::Nondominant, &cfg[1], mirror[1]),
+        if mirror[1] && !m.hands.lr_symm {
+            posture::hand_rotation_parallel(&rig.sk, Hand::Nondominant, &cfg[1])
+        } else {
+            posture::hand_rotation(&rig.sk, Hand::Nondominant, &cfg[1], mirror[1])
+        },
     ];
     let fingers = [
         posture::finger_rotations(&rig.shaper, Hand::Dominant, &cfg[0]),
@@ -155,19 +162,28 @@ fn plan_manual(
             let t = body_point(&neutral, Hand::Dominant, false);
             init[0] = pose_at(&pd, &t, 0);
             if nd_active {
-                let tn = body_point(&neutral, Hand::Nondominant, true);
+                // Two hands in neutral space stand two columns apart (measured): both hands
+                // in the "at" columns, or a passive hand in the middle with the dominant one
+                // "beside" it.
+                let side = if both {
+                    Side::RightAt
+                } else {
+                    Side::RightBeside
+                };
+                let dloc = BodyLocation {
+                    side: Some(side),
+                    ..neutral.clone()
+                };
+                init[0] = pose_at(&pd, &body_point(&dloc, Hand::Dominant, false), 0);
+                let nloc = if both { &dloc } else { &neutral };
+                let tn = body_point(nloc, Hand::Nondominant, true);
                 init[1] = pose_at(&pn, &tn, 1);
-                if two_handed_loc || both {
-                    // Two hands at the same neutral point would collide: keep them apart.
-                    let sep = rig.space.horiz * 0.5;
-                    init[0].wrist.x -= sep;
-                    init[1].wrist.x += sep;
-                }
             }
         }
         Some(Location::BodyArm(b)) => {
             // Both hands at a central site go to either side of it.
             let mut b = b.clone();
+            let central = b.side.is_none();
             if both && b.side.is_none() {
                 b.side = Some(Side::RightAt);
                 if b.second_location.is_some() && b.second_side.is_none() {
@@ -187,6 +203,28 @@ fn plan_manual(
                 };
                 init[1] = pose_at(&pn, &tn, 1);
             }
+            let torso_touch = b.contact == Some(BodyContact::Touch)
+                && matches!(
+                    b.location,
+                    Some(BodySite::Shoulders)
+                        | Some(BodySite::Chest)
+                        | Some(BodySite::Stomach)
+                        | Some(BodySite::Belowstomach)
+                );
+            if both && central && (t.hand_point == HandPoint::Palm || torso_touch) {
+                // In front of the body the two hands stand either side of the middle with a
+                // gap between their nearest points that widens with the distance from the body
+                // (on the body: almost meeting, measured on `uniform`).
+                let gap = if torso_touch {
+                    0.01
+                } else {
+                    location::central_gap(b.contact)
+                };
+                for (h, p, toward) in [(0usize, &pd, 1.0_f32), (1, &pn, -1.0)] {
+                    let reach = p.reach_along(init[h].rot, &init[h].fingers, Vec3::X * toward);
+                    init[h].wrist.x = -toward * (gap + reach);
+                }
+            }
         }
         Some(Location::Split {
             dominant,
@@ -201,6 +239,38 @@ fn plan_manual(
                 init[1] = pose_at(&pn, &body_point(b, Hand::Nondominant, false), 1);
             } else {
                 init[1] = pose_at(&pn, &body_point(&neutral, Hand::Nondominant, true), 1);
+            }
+            if let SimpleLocation::Hand(hl) = dominant
+                && let Some(facing) = site_facing(hl, &init[1], rig.sk.arms[1].palm_local)
+            {
+                // The dominant hand at a side of the other hand without contact: its palm
+                // about 21 cm off the other palm, the way that side faces (measured on
+                // `appointment`, `teacher`, `vote`, `catch-2`, `bandage`).
+                // A contact written on the other hand's own site brings them closer
+                // (`collect` 6 cm, `compass` 14 cm).
+                let nd_contact = match nondominant {
+                    SimpleLocation::Hand(n) => n.contact,
+                    _ => None,
+                };
+                let dist = match hl.contact.or(nd_contact.map(|_| HandContact::Close)) {
+                    Some(HandContact::Touch) | Some(HandContact::Interlock) => 0.0,
+                    Some(HandContact::Close) => 0.1,
+                    _ => 0.21,
+                };
+                let palm = hand_site_world(
+                    &pn,
+                    &init[1],
+                    &location::for_hand(&["H-xP".to_string()], Hand::Nondominant),
+                    &cfg[1],
+                );
+                init[0] = pose_at(
+                    &pd,
+                    &Target {
+                        point: palm + facing * dist,
+                        hand_point: HandPoint::Palm,
+                    },
+                    0,
+                );
             }
         }
         Some(Location::Hand(hl)) => {
@@ -238,55 +308,77 @@ fn plan_manual(
             // Animgen reads the pair the other way round from sigml.md: the first site is
             // on the non-dominant hand (measured: `advice` puts the dominant's little-finger
             // side on the other palm).
-            let (dsite, nsite) = match &c.sites {
-                Some((a, b)) => (location::hand_sites(b), location::hand_sites(a)),
-                None => (vec!["H-xP".to_string()], vec!["H-xP".to_string()]),
-            };
             let gap = match c.contact {
                 Some(HandContact::Close) => 0.04,
                 _ => 0.0,
             };
-            let symmetric = both && !has_split_cfg;
-            if symmetric {
-                let d_local =
-                    pd.hand_point_local(&HandPoint::Sites(dsite.clone()), &fingers[0], &cfg[0]);
-                let n_local =
-                    pn.hand_point_local(&HandPoint::Sites(nsite.clone()), &fingers[1], &cfg[1]);
-                let dp = centre + Vec3::new(-gap * 0.5, 0.0, 0.0);
-                let np = centre + Vec3::new(gap * 0.5, 0.0, 0.0);
-                init[0] = HandPose {
-                    wrist: dp - rot[0] * d_local,
-                    rot: rot[0],
-                    fingers: fingers[0].clone(),
-                };
-                init[1] = HandPose {
-                    wrist: np - rot[1] * n_local,
-                    rot: rot[1],
-                    fingers: fingers[1].clone(),
-                };
-            } else {
-                init[1] = pose_at(
-                    &pn,
-                    &Target {
-                        point: centre,
-                        hand_point: HandPoint::Palm,
-                    },
-                    1,
-                );
-                let nnames = location::for_hand(&nsite, Hand::Nondominant);
-                let p =
-                    hand_site_world(&pn, &init[1], &nnames, &cfg[1]) + Vec3::new(-gap, 0.0, 0.0);
-                init[0] = pose_at(
-                    &pd,
-                    &Target {
-                        point: p,
-                        hand_point: HandPoint::Sites(dsite),
-                    },
-                    0,
-                );
+            match &c.sites {
+                Some((a, b)) => {
+                    // Animgen reads the pair the other way round from sigml.md: the first site
+                    // is on the non-dominant hand (measured: `advice` puts the dominant's
+                    // little-finger side on the other palm). The point of contact is what sits
+                    // at the constellation's location (measured: a non-dominant hand pointing
+                    // across the body has its wrist out on its own side).
+                    let dsite = location::hand_sites(b);
+                    let nsite = location::hand_sites(a);
+                    let n_local =
+                        pn.hand_point_local(&HandPoint::Sites(nsite.clone()), &fingers[1], &cfg[1]);
+                    let np = centre + Vec3::new(gap * 0.5, 0.0, 0.0);
+                    init[1] = HandPose {
+                        wrist: np - rot[1] * n_local,
+                        rot: rot[1],
+                        fingers: fingers[1].clone(),
+                    };
+                    let nnames = location::for_hand(&nsite, Hand::Nondominant);
+                    let p = hand_site_world(&pn, &init[1], &nnames, &cfg[1])
+                        + Vec3::new(-gap, 0.0, 0.0);
+                    init[0] = pose_at(
+                        &pd,
+                        &Target {
+                            point: p,
+                            hand_point: HandPoint::Sites(dsite),
+                        },
+                        0,
+                    );
+                }
+                None => {
+                    // Only the relation is given: the palms at the location's height and
+                    // depth, the hands side by side, meeting in the middle (measured: the
+                    // dominant hand's furthest point to the left just reaches the middle).
+                    let gap = match c.contact {
+                        Some(HandContact::Close) => 0.06,
+                        _ => 0.0,
+                    };
+                    for (h, p, toward) in [(0usize, &pd, 1.0_f32), (1, &pn, -1.0)] {
+                        let mut pose = pose_at(
+                            p,
+                            &Target {
+                                point: centre,
+                                hand_point: HandPoint::Palm,
+                            },
+                            h,
+                        );
+                        let reach = p.reach_along(rot[h], &fingers[h], Vec3::X * toward);
+                        pose.wrist.x = centre.x - toward * (gap * 0.5 + reach);
+                        init[h] = pose;
+                    }
+                }
             }
         }
     }
+
+    // The middle of the sign's first location.
+    let home = match &m.location {
+        Some(Location::BodyArm(b)) => body_point(b, Hand::Dominant, false).point,
+        Some(Location::Constellation(c)) => {
+            let mut base = c.location.clone().unwrap_or(neutral.clone());
+            if base.location == Some(BodySite::Shouldertop) && base.side.is_none() {
+                base.location = Some(BodySite::Shoulders);
+            }
+            body_point(&base, Hand::Dominant, false).point
+        }
+        _ => body_point(&neutral, Hand::Dominant, false).point,
+    };
 
     // Transition into the initial posture, then the motions.
     let has_motion = !m.motions.is_empty();
@@ -337,7 +429,22 @@ fn plan_manual(
         } else {
             Hand::Nondominant
         };
-        let p = make_planner(rig, hand, mirror[h], literal[h], partner_items.as_deref());
+        // Movements mirror in every left/right symmetric sign, also when the hands' split
+        // orientations are literal (measured on `factory`: the circles mirror).
+        let mirror_moves = h == 1 && both && m.hands.lr_symm;
+        let mut p = make_planner(
+            rig,
+            hand,
+            mirror_moves,
+            literal[h],
+            partner_items.as_deref(),
+        );
+        p.passive = h == 1 && !both;
+        p.mirror_config = mirror[h];
+        p.mirror_oi = h == 1 && both && m.hands.oi_symm;
+        p.mirror_ud = h == 1 && both && m.hands.ud_symm;
+        p.home = Some(home);
+        p.both = both;
         let target = if h == 1 && !nd_active {
             rig.wait[1].clone()
         } else {
@@ -362,8 +469,65 @@ fn plan_manual(
             continue;
         }
         let mut t = t_motion;
+        let out_of_phase = h == 1 && both && m.hands.outofphase;
         for mo in &m.motions {
-            p.plan(mo, &mut states[h], &mut t, &mut items[h]);
+            if out_of_phase && !stays_in_phase(mo) {
+                // Out of phase: the other hand performs each motion backwards, from its end
+                // to its start (measured on `climb`: the hands cross, one going up while the
+                // other comes down).
+                let t_start = t;
+                let mut part = Vec::new();
+                p.plan(mo, &mut states[h], &mut t, &mut part);
+                if t > t_start + 1e-4 && !part.is_empty() {
+                    let reversed = Item::Reversed {
+                        t0: t_start,
+                        t1: t,
+                        items: part,
+                    };
+                    // Animgen jumps to where the backwards motion begins; a quick move
+                    // there instead, taken from the start of the motion's time.
+                    let here = motion::end_pose(&items[h], &target);
+                    let begin = reversed.eval(t_start);
+                    let jump = (begin.wrist - here.wrist).length();
+                    let d =
+                        crate::timing::min_duration(jump, Profile::Smooth).min(0.5 * (t - t_start));
+                    if items[h].len() > 1 && jump > 0.01 {
+                        let Item::Reversed { items: part, .. } = reversed else {
+                            continue;
+                        };
+                        items[h].push(Item::Stroke(Stroke {
+                            t0: t_start,
+                            t1: t_start + d,
+                            from: here,
+                            to: begin,
+                            path: Path::Line,
+                            profile: Profile::Smooth,
+                        }));
+                        items[h].push(Item::Reversed {
+                            t0: t_start + d,
+                            t1: t,
+                            items: part,
+                        });
+                    } else {
+                        items[h].push(reversed);
+                    }
+                } else {
+                    items[h].extend(part);
+                }
+            } else {
+                if matches!(items[h].last(), Some(Item::Reversed { .. })) {
+                    // After a backwards motion the hand is where that motion began.
+                    states[h].pose = motion::end_pose(&items[h], &target);
+                }
+                p.plan(mo, &mut states[h], &mut t, &mut items[h]);
+            }
+        }
+        if out_of_phase {
+            // The hand went to where its reversed motions begin rather than jump there.
+            let begin = motion::eval_items(&items[h][1..], t_motion, &target);
+            if let Some(Item::Stroke(s)) = items[h].first_mut() {
+                s.to = begin;
+            }
         }
         ends[h] = t;
         if let Some(back) = partner_items {
@@ -419,19 +583,53 @@ fn make_planner<'a>(
         mirror,
         literal_split,
         partner,
+        passive: false,
+        mirror_oi: false,
+        mirror_ud: false,
+        home: None,
+        both: false,
+        mirror_config: mirror,
     }
 }
 
-fn motions_split(ms: &[signcast_sigml::document::Motion]) -> bool {
+/// Which motions the other hand of an out-of-phase sign performs backwards: waves, zigzags
+/// and circles, repeated or as the motion of a target (measured: `climb`, `olympics`, `sign`,
+/// `about`); straight moves, sequences and repeated straight moves stay in phase (`olympics`,
+/// `criticize`, `confuse`).
+fn stays_in_phase(m: &signcast_sigml::document::Motion) -> bool {
     use signcast_sigml::document::MotionKind as K;
-    ms.iter().any(|m| match &m.kind {
-        K::Split { .. } => true,
-        K::Par(v) | K::Seq(v) => motions_split(v),
-        K::Repeat { motion, .. } | K::Target { motion, .. } => {
-            motions_split(std::slice::from_ref(motion))
-        }
-        _ => false,
-    })
+    match &m.kind {
+        K::Directed(d) => d.zigzag.style.is_none(),
+        K::Circular(_) => false,
+        K::Repeat { motion, .. } => !matches!(motion.kind, K::Circular(_)),
+        K::Target { motion, .. } => stays_in_phase(motion),
+        _ => true,
+    }
+}
+
+/// The way a side of the non-dominant hand faces (palm, back, thumb or little-finger side,
+/// the palmar or dorsal side of the fingers), from its pose; `None` for other sites.
+fn site_facing(
+    hl: &signcast_sigml::document::HandLocation,
+    pose: &HandPose,
+    palm_local: Vec3,
+) -> Option<Vec3> {
+    use signcast_sigml::document::HandSite as S;
+    let palm = (pose.rot * palm_local).normalize_or_zero();
+    let finger = (pose.rot * Vec3::X).normalize_or_zero();
+    // The left hand's thumb side (right-handed frame: finger × palm points the other way).
+    let thumb = -finger.cross(palm).normalize_or_zero();
+    let dorsal = matches!(hl.side, Some(Side::Dorsal));
+    let v = match hl.location? {
+        S::Palm => palm,
+        S::Handback | S::Wristback | S::Nail => -palm,
+        S::Thumbside => thumb,
+        S::Pinkyside => -thumb,
+        S::Midjoint | S::Base | S::Pad if dorsal => -palm,
+        S::Midjoint | S::Base | S::Pad => palm,
+        _ => return None,
+    };
+    (v != Vec3::ZERO).then_some(v)
 }
 
 fn hand_site_world(p: &Planner<'_>, pose: &HandPose, names: &[String], cfg: &HandConfig) -> Vec3 {
@@ -517,6 +715,12 @@ pub fn wait_posture(
             mirror: false,
             literal_split: true,
             partner: None,
+            passive: false,
+            mirror_oi: false,
+            mirror_ud: false,
+            home: None,
+            both: false,
+            mirror_config: false,
         };
         let wrist = planner.wrist_for(
             &Target {
@@ -541,4 +745,3 @@ pub fn wait_posture(
     let first = out.pop().unwrap_or_else(|| second.clone());
     [first, second]
 }
-

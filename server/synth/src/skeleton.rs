@@ -183,6 +183,19 @@ impl Skeleton {
         self.sites.get(name).copied()
     }
 
+    /// Names of the sites whose name starts with `prefix`, sorted (e.g. every site of the
+    /// right hand: `H-R`).
+    pub fn site_names(&self, prefix: &str) -> Vec<String> {
+        let mut v: Vec<String> = self
+            .sites
+            .keys()
+            .filter(|n| n.starts_with(prefix))
+            .cloned()
+            .collect();
+        v.sort();
+        v
+    }
+
     /// True when `j` lies below `ancestor` in the joint tree.
     pub fn is_below(&self, mut j: usize, ancestor: usize) -> bool {
         while let Some(p) = self.parents.get(j).copied().flatten() {

@@ -13,19 +13,19 @@ use std::process::Command;
 use signcast_avatar::Avatar;
 use signcast_synth::{Options, Rig, synthesize_with};
 
-/// Median RMS fingertip error, cm: target 4, not quite reached with the wrist-speed limit on
-/// (4.03 measured; 3.82 without the limit); gate = best reached + 0.1.
-const GATE_MEDIAN_CM: f64 = 4.15;
-/// p90 of the RMS fingertip error, cm: target 10, not reached yet (10.72 measured); gate =
-/// best reached + 0.3.
-const GATE_P90_CM: f64 = 11.0;
+/// Median RMS fingertip error, cm: the target 4 is met (2.66 measured with the
+/// wrist-speed limit on); gate = best reached + ~0.15.
+const GATE_MEDIAN_CM: f64 = 2.8;
+/// p90 of the RMS fingertip error, cm: the target 10 is met (7.19 measured); gate =
+/// best reached + ~0.3.
+const GATE_P90_CM: f64 = 7.5;
 /// Share of signs whose duration is within ±15 % of Animgen's: target and gate 0.90.
 const GATE_DURATION_SHARE: f64 = 0.90;
-/// The limit on a wrist step between frames at 25 fps, metres. Not met everywhere yet:
-/// 8 signs step 15-19 cm (parallel parts whose moves add up); gates = that count and 0.2 m.
+/// The limit on a wrist step between frames at 25 fps, metres: met on every sign (the
+/// keying's time warp slows a wrist above 3.4 m/s), so the gates are the limit itself.
 const MAX_STEP_M: f32 = 0.15;
-const GATE_SIGNS_OVER_STEP: usize = 8;
-const GATE_WORST_STEP_M: f32 = 0.2;
+const GATE_SIGNS_OVER_STEP: usize = 0;
+const GATE_WORST_STEP_M: f32 = MAX_STEP_M;
 
 #[test]
 fn anna_corpus_matches_animgen() {
