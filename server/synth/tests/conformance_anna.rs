@@ -22,10 +22,8 @@ const GATE_P90_CM: f64 = 7.5;
 /// Share of signs whose duration is within ±15 % of Animgen's: target and gate 0.90.
 const GATE_DURATION_SHARE: f64 = 0.90;
 /// The limit on a wrist step between frames at 25 fps, metres: met on every sign (the
-/// keying's time warp slows a wrist above 3.4 m/s), so the gates are the limit itself.
+/// keying's time warp slows a wrist above 3.4 m/s): no sign may step over it.
 const MAX_STEP_M: f32 = 0.15;
-const GATE_SIGNS_OVER_STEP: usize = 0;
-const GATE_WORST_STEP_M: f32 = MAX_STEP_M;
 
 #[test]
 fn anna_corpus_matches_animgen() {
@@ -99,12 +97,12 @@ fn anna_corpus_matches_animgen() {
     );
     println!("signs with a wrist step over {MAX_STEP_M} m: {over_step:?}");
     assert!(
-        over_step.len() <= GATE_SIGNS_OVER_STEP,
+        over_step.is_empty(),
         "{} signs step over {MAX_STEP_M} m: {over_step:?}",
         over_step.len()
     );
     assert!(
-        worst_step.0 <= GATE_WORST_STEP_M,
+        worst_step.0 <= MAX_STEP_M,
         "wrist step {:.3} m at {}",
         worst_step.0,
         worst_step.1
