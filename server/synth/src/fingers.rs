@@ -82,11 +82,28 @@ impl FingerShaper {
 
 /// Per-joint blend of two finger poses (normalised linear interpolation on the short arc).
 pub fn blend(a: &[Quat], b: &[Quat], s: f32) -> Vec<Quat> {
-    a.iter()
-        .zip(b)
-        .map(|(&x, &y)| {
-            let y = if x.dot(y) < 0.0 { -y } else { y };
-            x.lerp(y, s).normalize()
-        })
-        .collect()
+    let mut out = Vec::with_capacity(a.len().min(b.len()));
+    blend_into(a, b, s, &mut out);
+    out
+}
+
+/// [`blend`] into `out` (cleared first; its buffer reused).
+pub fn blend_into(a: &[Quat], b: &[Quat], s: f32, out: &mut Vec<Quat>) {
+    let n = a.len().min(b.len());
+    out.clear();
+    out.resize(n, Quat::IDENTITY);
+    for ((o, &x), &y) in out.iter_mut().zip(&a[..n]).zip(&b[..n]) {
+        *o = nlerp_short(x, y, s);
+    }
+}
+
+/// `x.lerp(if x.dot(y) < 0.0 { -y } else { y }, s).normalize()`, bit for bit, with the dot
+/// product made once: glam's `lerp` takes the dot product again and flips its end when that
+/// one's sign bit is set, then normalises `x * (1 - s) + end * s`.
+#[inline]
+fn nlerp_short(x: Quat, y: Quat, s: f32) -> Quat {
+    let d = x.dot(y);
+    let (y, d) = if d < 0.0 { (-y, -d) } else { (y, d) };
+    let end = if d.is_sign_negative() { -y } else { y };
+    (x * (1.0 - s) + end * s).normalize().normalize()
 }

@@ -29,43 +29,92 @@ pub fn solve(
     wrist_target: Vec3,
     hand_rot: Quat,
 ) -> ArmPose {
-    let arm = &sk.arms[hand.index()];
-    let shoulder = rest.pos[arm.upper];
-    let clavicle_rot = rest.rot[arm.clavicle];
-    let (a, b) = (arm.upper_len, arm.fore_len);
-    let mut d = wrist_target - shoulder;
-    let reach = a + b;
-    let min = ((a - b).abs() + 1e-3).max(NEAR * reach);
-    let mut dist = d.length();
-    if dist < 1e-6 {
-        d = Vec3::new(0.0, -1.0, 0.0);
-        dist = min;
+    Prepared::new(sk, rest, hand).solve(wrist_target, hand_rot)
+}
+
+/// What [`solve`] needs of one arm that does not change between targets, worked out once
+/// (keying solves every arm at every key).
+#[derive(Debug, Clone, Copy)]
+pub struct Prepared {
+    shoulder: Vec3,
+    clavicle_rot: Quat,
+    upper_len: f32,
+    fore_len: f32,
+    pole: Vec3,
+    upper: Frame,
+    lower: Frame,
+}
+
+/// A bone's frame matrix of its local (axis, hinge) pair, transposed.
+#[derive(Debug, Clone, Copy)]
+struct Frame {
+    local_t: Mat3,
+}
+
+impl Frame {
+    fn new(axis: Vec3, hinge: Vec3) -> Self {
+        let h = (hinge - axis * hinge.dot(axis)).normalize_or_zero();
+        let local = Mat3::from_cols(axis, h, axis.cross(h));
+        Self {
+            local_t: local.transpose(),
+        }
     }
-    let dist_c = dist.clamp(min, FAR * reach);
-    let u = d / dist;
-    let x = (a * a - b * b + dist_c * dist_c) / (2.0 * dist_c);
-    let r = (a * a - x * x).max(0.0).sqrt();
-    let pole = elbow_pole(hand);
-    let mut perp = pole - u * pole.dot(u);
-    if perp.length() < 1e-4 {
-        perp = Vec3::NEG_Z - u * (-u.z);
+}
+
+impl Prepared {
+    /// The constants of `hand`'s arm (`rest` as for [`solve`]).
+    pub fn new(sk: &Skeleton, rest: &World, hand: Hand) -> Self {
+        let arm = &sk.arms[hand.index()];
+        Self {
+            shoulder: rest.pos[arm.upper],
+            clavicle_rot: rest.rot[arm.clavicle],
+            upper_len: arm.upper_len,
+            fore_len: arm.fore_len,
+            pole: elbow_pole(hand),
+            upper: Frame::new(arm_axis(sk, arm.lower), arm.hinge_upper),
+            lower: Frame::new(arm_axis(sk, arm.wrist), arm.hinge_lower),
+        }
     }
-    let perp = perp.normalize_or_zero();
-    let elbow = shoulder + u * x + perp * r;
-    let wrist = shoulder + u * dist_c;
-    let ud = (elbow - shoulder).normalize_or_zero();
-    let fd = (wrist - elbow).normalize_or_zero();
-    let mut n = ud.cross(fd);
-    if n.length() < 1e-4 {
-        n = ud.cross(perp);
-    }
-    let n = n.normalize_or_zero();
-    let upper_world = frame_rotation(arm_axis(sk, arm.lower), arm.hinge_upper, ud, n);
-    let lower_world = frame_rotation(arm_axis(sk, arm.wrist), arm.hinge_lower, fd, n);
-    ArmPose {
-        upper: (clavicle_rot.inverse() * upper_world).normalize(),
-        lower: (upper_world.inverse() * lower_world).normalize(),
-        wrist: (lower_world.inverse() * hand_rot).normalize(),
+
+    /// [`solve`] for this arm.
+    pub fn solve(&self, wrist_target: Vec3, hand_rot: Quat) -> ArmPose {
+        let shoulder = self.shoulder;
+        let clavicle_rot = self.clavicle_rot;
+        let (a, b) = (self.upper_len, self.fore_len);
+        let mut d = wrist_target - shoulder;
+        let reach = a + b;
+        let min = ((a - b).abs() + 1e-3).max(NEAR * reach);
+        let mut dist = d.length();
+        if dist < 1e-6 {
+            d = Vec3::new(0.0, -1.0, 0.0);
+            dist = min;
+        }
+        let dist_c = dist.clamp(min, FAR * reach);
+        let u = d / dist;
+        let x = (a * a - b * b + dist_c * dist_c) / (2.0 * dist_c);
+        let r = (a * a - x * x).max(0.0).sqrt();
+        let pole = self.pole;
+        let mut perp = pole - u * pole.dot(u);
+        if perp.length() < 1e-4 {
+            perp = Vec3::NEG_Z - u * (-u.z);
+        }
+        let perp = perp.normalize_or_zero();
+        let elbow = shoulder + u * x + perp * r;
+        let wrist = shoulder + u * dist_c;
+        let ud = (elbow - shoulder).normalize_or_zero();
+        let fd = (wrist - elbow).normalize_or_zero();
+        let mut n = ud.cross(fd);
+        if n.length() < 1e-4 {
+            n = ud.cross(perp);
+        }
+        let n = n.normalize_or_zero();
+        let upper_world = frame_rotation_prepared(&self.upper, ud, n);
+        let lower_world = frame_rotation_prepared(&self.lower, fd, n);
+        ArmPose {
+            upper: (clavicle_rot.inverse() * upper_world).normalize(),
+            lower: (upper_world.inverse() * lower_world).normalize(),
+            wrist: (lower_world.inverse() * hand_rot).normalize(),
+        }
     }
 }
 
@@ -80,13 +129,12 @@ fn arm_axis(sk: &Skeleton, child: usize) -> Vec3 {
     if v == Vec3::ZERO { Vec3::X } else { v }
 }
 
-/// The rotation taking the local pair (axis, hinge) to the world pair (axis_w, hinge_w).
-fn frame_rotation(axis: Vec3, hinge: Vec3, axis_w: Vec3, hinge_w: Vec3) -> Quat {
-    let h = (hinge - axis * hinge.dot(axis)).normalize_or_zero();
+/// The rotation taking the local pair (axis, hinge) of `local` to the world pair
+/// (axis_w, hinge_w).
+fn frame_rotation_prepared(local: &Frame, axis_w: Vec3, hinge_w: Vec3) -> Quat {
     let hw = (hinge_w - axis_w * hinge_w.dot(axis_w)).normalize_or_zero();
-    let local = Mat3::from_cols(axis, h, axis.cross(h));
     let world = Mat3::from_cols(axis_w, hw, axis_w.cross(hw));
-    Quat::from_mat3(&(world * local.transpose())).normalize()
+    Quat::from_mat3(&(world * local.local_t)).normalize()
 }
 
 /// The wrist position an arm pose gives (forward kinematics of the driven chain).

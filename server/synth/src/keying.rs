@@ -62,13 +62,16 @@ pub fn build_clip(rig: &Rig, tl: &Timeline, key_rate: f32) -> Clip {
     for (k, &j) in driven.iter().enumerate() {
         slot[j] = Some(k);
     }
-    let Keyed {
-        times, mut keys, ..
-    } = keyed;
+    let Keyed { times, keys, .. } = keyed;
+    let nt = times.len();
     let bones = (0..n)
         .map(|j| {
             let rotation = match slot[j] {
-                Some(k) => compress(&times, std::mem::take(&mut keys[k]), sk.bind[j]),
+                Some(k) => compress(
+                    &times,
+                    keys.get(k * nt..(k + 1) * nt).unwrap_or(&[]),
+                    sk.bind[j],
+                ),
                 None => Curve::constant(sk.bind[j]),
             };
             BoneTrack {
@@ -100,7 +103,8 @@ pub fn build_clip(rig: &Rig, tl: &Timeline, key_rate: f32) -> Clip {
 struct Keyed {
     times: Vec<f32>,
     source: Vec<f32>,
-    keys: Vec<Vec<Quat>>,
+    /// Bone-major, `times.len()` keys per driven bone.
+    keys: Vec<Quat>,
     wrists: Vec<[Vec3; 2]>,
 }
 
@@ -113,16 +117,23 @@ fn key(rig: &Rig, tl: &Timeline, driven: &[usize], warp: &Warp, key_rate: f32) -
         .collect();
     times.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
     let source: Vec<f32> = times.iter().map(|&t| warp.inverse(t)).collect();
-    let mut keys: Vec<Vec<Quat>> = vec![Vec::with_capacity(times.len()); driven.len()];
-    let mut wrists = Vec::with_capacity(times.len());
+    let nt = source.len();
+    // Bone-major: the keys of driven bone k are keys[k * nt..(k + 1) * nt].
+    let mut keys: Vec<Quat> = vec![Quat::IDENTITY; nt * driven.len()];
+    let mut wrists = Vec::with_capacity(nt);
     let mut local = sk.bind.clone();
-    for &t in &source {
+    let mut poses = [rig.wait[0].clone(), rig.wait[1].clone()];
+    let mut pool = Vec::new();
+    let arms =
+        [Hand::Dominant, Hand::Nondominant].map(|h| crate::ik::Prepared::new(sk, &rig.rest, h));
+    for (i, &t) in source.iter().enumerate() {
         let mut at = [Vec3::ZERO; 2];
         for hand in [Hand::Dominant, Hand::Nondominant] {
             let h = hand.index();
-            let pose = motion::eval_items(&tl.hands[h], t, &rig.wait[h]);
+            let pose = &mut poses[h];
+            motion::eval_items_into(&tl.hands[h], t, &rig.wait[h], pose, &mut pool);
             let arm = &sk.arms[h];
-            let ap = crate::ik::solve(sk, &rig.rest, hand, pose.wrist, pose.rot);
+            let ap = arms[h].solve(pose.wrist, pose.rot);
             local[arm.upper] = ap.upper;
             local[arm.lower] = ap.lower;
             local[arm.wrist] = ap.wrist;
@@ -131,8 +142,8 @@ fn key(rig: &Rig, tl: &Timeline, driven: &[usize], warp: &Warp, key_rate: f32) -
             }
             at[h] = pose.wrist;
         }
-        for (k, &j) in keys.iter_mut().zip(driven) {
-            k.push(local[j]);
+        for (k, &j) in driven.iter().enumerate() {
+            keys[k * nt + i] = local[j];
         }
         wrists.push(at);
     }
@@ -232,39 +243,54 @@ impl Warp {
 
 /// A curve through the keys, constant when nothing moves, with keys dropped where their
 /// neighbours interpolate them closely (sampling stays cheap).
-pub(crate) fn compress(times: &[f32], vals: Vec<Quat>, fallback: Quat) -> Curve<Quat> {
+pub(crate) fn compress(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Quat> {
     let Some(&first) = vals.first() else {
         return Curve::constant(fallback);
     };
     // Same rotation up to rounding (a dot-product test cannot tell: 1 − 1e-9 is 1.0 in f32).
-    if vals.iter().all(|&q| same_rotation(q, first, 1e-12)) {
+    if vals
+        .iter()
+        .all(|&q| q == first || same_rotation(q, first, 1e-12))
+    {
         return Curve::constant(first);
     }
-    // Kept keys are compacted to the front of `vals` (key i is only read before it can be
-    // overwritten), so the curve needs one new allocation, its times.
-    let mut vals = vals;
     let n = vals.len().min(times.len());
     let mut kt = Vec::with_capacity(n);
+    let mut kv = Vec::with_capacity(n);
     kt.push(times[0]);
-    let mut kept = 1usize;
+    kv.push(first);
+    let (mut t0, mut q0) = (times[0], first);
     for i in 1..n {
         if i + 1 < n {
-            let (t0, q0) = (kt[kt.len() - 1], vals[kept - 1]);
             let s = (times[i] - t0) / (times[i + 1] - t0);
             let next = vals[i + 1];
+            if nearly_still(q0, vals[i], next, s) {
+                continue;
+            }
             let b = if q0.dot(next) < 0.0 { -next } else { next };
             let guess = q0.lerp(b, s).normalize();
             if same_rotation(guess, vals[i], 1e-8) {
                 continue;
             }
         }
-        kt.push(times[i]);
-        vals[kept] = vals[i];
-        kept += 1;
+        (t0, q0) = (times[i], vals[i]);
+        kt.push(t0);
+        kv.push(q0);
     }
-    vals.truncate(kept);
-    let kv = vals;
     Curve::new(kt, kv).unwrap_or_else(|_| Curve::constant(first))
+}
+
+/// A cheap sufficient test for the interpolation test of [`compress`] passing: `q0` a unit
+/// quaternion (to 5e-6), `cur` and `next` within a chord of 2e-5 of it, `s` in [0, 1]. Then the
+/// normalised lerp guess lies within 2e-5 (the step) + 2.5e-5 (its normalisation) + rounding of
+/// `q0`, so within 7e-5 of `cur`: a squared chord under 5e-9 < 1e-8, and the full test would
+/// have dropped the key too (a held pose, or finger joints that only change by rounding).
+fn nearly_still(q0: Quat, cur: Quat, next: Quat, s: f32) -> bool {
+    const CHORD2: f32 = 4e-10;
+    (0.0..=1.0).contains(&s)
+        && (cur - q0).length_squared() < CHORD2
+        && (next - q0).length_squared() < CHORD2
+        && (q0.length_squared() - 1.0).abs() < 1e-5
 }
 
 /// Whether unit quaternions `a` and `b` are the same rotation within a squared chord of

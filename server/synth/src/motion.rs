@@ -11,7 +11,7 @@ use signcast_sigml::document::{
     Repetition, SimpleLocation, Size, WristMotionKind, ZigzagStyle,
 };
 
-use crate::fingers::{FingerShaper, blend};
+use crate::fingers::{FingerShaper, blend_into};
 use crate::location::{self, HandPoint, Space, Target};
 use crate::orientation;
 use crate::posture::{self, HandPose};
@@ -101,8 +101,21 @@ impl Item {
     }
 
     pub fn eval(&self, t: f32) -> HandPose {
+        let mut out = empty_pose();
+        self.eval_into(t, &mut out);
+        out
+    }
+
+    /// [`Item::eval`] into `out`, reusing its finger buffer (keying evaluates every key).
+    pub fn eval_into(&self, t: f32, out: &mut HandPose) {
+        self.eval_in(t, out, &mut Vec::new());
+    }
+
+    /// `pool` holds spare poses for parallel parts, so that nested items allocate nothing
+    /// once it is warm.
+    fn eval_in(&self, t: f32, out: &mut HandPose, pool: &mut Vec<HandPose>) {
         match self {
-            Item::Stroke(s) => s.eval(t),
+            Item::Stroke(s) => s.eval_into(t, out),
             Item::Reversed { t0, t1, items } => match (items.first(), items.last()) {
                 (Some(first), Some(last)) => {
                     // The items' own span, played backwards over [t0, t1].
@@ -112,44 +125,91 @@ impl Item {
                     } else {
                         1.0
                     };
-                    eval_items(items, b - u * (b - a), &first.eval(a))
+                    // `items` is not empty, so no pose before it is needed.
+                    eval_items_in(items, b - u * (b - a), None, out, pool);
                 }
-                _ => HandPose {
-                    wrist: Vec3::ZERO,
-                    rot: Quat::IDENTITY,
-                    fingers: Vec::new(),
-                },
+                _ => {
+                    out.wrist = Vec3::ZERO;
+                    out.rot = Quat::IDENTITY;
+                    out.fingers.clear();
+                }
             },
             Item::Par { start, parts, .. } => {
-                let mut pose = start.clone();
+                copy_pose(out, start);
                 let inv = start.rot.inverse();
+                let mut p = pool.pop().unwrap_or_else(empty_pose);
                 for part in parts {
-                    let p = eval_items(part, t, start);
-                    pose.wrist += p.wrist - start.wrist;
-                    pose.rot = (p.rot * inv) * pose.rot;
-                    for ((f, pf), sf) in pose.fingers.iter_mut().zip(&p.fingers).zip(&start.fingers)
+                    eval_items_in(part, t, Some(start), &mut p, pool);
+                    out.wrist += p.wrist - start.wrist;
+                    out.rot = (p.rot * inv) * out.rot;
+                    for ((f, pf), sf) in out.fingers.iter_mut().zip(&p.fingers).zip(&start.fingers)
                     {
                         *f = (*pf * sf.inverse()) * *f;
                     }
                 }
-                pose.rot = pose.rot.normalize();
-                pose
+                pool.push(p);
+                out.rot = out.rot.normalize();
             }
         }
     }
 }
 
+fn empty_pose() -> HandPose {
+    HandPose {
+        wrist: Vec3::ZERO,
+        rot: Quat::IDENTITY,
+        fingers: Vec::new(),
+    }
+}
+
+/// `*out = src.clone()` keeping `out`'s finger buffer.
+fn copy_pose(out: &mut HandPose, src: &HandPose) {
+    out.wrist = src.wrist;
+    out.rot = src.rot;
+    out.fingers.clear();
+    out.fingers.extend_from_slice(&src.fingers);
+}
+
 /// The pose of a list of contiguous items at `t` (`before` until the first item starts).
 pub fn eval_items(items: &[Item], t: f32, before: &HandPose) -> HandPose {
+    let mut out = empty_pose();
+    eval_items_into(items, t, before, &mut out, &mut Vec::new());
+    out
+}
+
+/// [`eval_items`] into `out` (its finger buffer reused), with `pool` as spare poses for
+/// parallel parts (keep it between calls).
+pub fn eval_items_into(
+    items: &[Item],
+    t: f32,
+    before: &HandPose,
+    out: &mut HandPose,
+    pool: &mut Vec<HandPose>,
+) {
+    eval_items_in(items, t, Some(before), out, pool);
+}
+
+fn eval_items_in(
+    items: &[Item],
+    t: f32,
+    before: Option<&HandPose>,
+    out: &mut HandPose,
+    pool: &mut Vec<HandPose>,
+) {
     let Some(first) = items.first() else {
-        return before.clone();
+        match before {
+            Some(b) => copy_pose(out, b),
+            None => *out = empty_pose(),
+        }
+        return;
     };
     if t <= first.start() {
-        return first.eval(first.start());
+        first.eval_in(first.start(), out, pool);
+        return;
     }
     let i = items.partition_point(|it| it.start() <= t);
     let it = &items[i.saturating_sub(1)];
-    it.eval(t.min(it.end()))
+    it.eval_in(t.min(it.end()), out, pool);
 }
 
 /// The pose at the end of a list of items.
@@ -161,6 +221,13 @@ pub fn end_pose(items: &[Item], before: &HandPose) -> HandPose {
 
 impl Stroke {
     pub fn eval(&self, t: f32) -> HandPose {
+        let mut out = empty_pose();
+        self.eval_into(t, &mut out);
+        out
+    }
+
+    /// [`Stroke::eval`] into `out`, reusing its finger buffer.
+    pub fn eval_into(&self, t: f32, out: &mut HandPose) {
         let span = self.t1 - self.t0;
         let u = if span > 1e-6 {
             ((t - self.t0) / span).clamp(0.0, 1.0)
@@ -170,7 +237,8 @@ impl Stroke {
         let s = self.profile.at(u);
         let mut wrist = self.from.wrist.lerp(self.to.wrist, s);
         let mut rot = nlerp(self.from.rot, self.to.rot, s);
-        let mut fingers = blend(&self.from.fingers, &self.to.fingers, s);
+        blend_into(&self.from.fingers, &self.to.fingers, s, &mut out.fingers);
+        let fingers = &mut out.fingers;
         match &self.path {
             Path::Line => {}
             Path::Arc { bulge } => wrist += *bulge * (4.0 * s * (1.0 - s)),
@@ -224,11 +292,8 @@ impl Stroke {
                 }
             }
         }
-        HandPose {
-            wrist,
-            rot,
-            fingers,
-        }
+        out.wrist = wrist;
+        out.rot = rot;
     }
 }
 
@@ -1022,11 +1087,10 @@ impl Planner<'_> {
                 *slot = q;
             }
         }
-        let prefix = format!("H-{}", self.hand.letter());
         self.sk
-            .site_names(&prefix)
+            .hand_sites(self.hand)
             .iter()
-            .filter_map(|n| self.sk.site_in_frame(&local, arm.wrist, n))
+            .filter_map(|&(j, off)| self.sk.point_in_frame(&local, arm.wrist, j, off))
             .map(|p| (rot * p).dot(dir))
             .fold(0.0_f32, f32::max)
     }

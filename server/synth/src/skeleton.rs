@@ -72,6 +72,9 @@ pub struct Skeleton {
     /// Bind-pose local rotations.
     pub bind: Vec<Quat>,
     sites: HashMap<String, (usize, Vec3)>,
+    /// Each hand's sites (`H-R…` / `H-L…`, by [`Hand::index`]) as (owner joint, offset),
+    /// in name order: planning measures the hand's reach over them many times per sign.
+    hand_sites: [Vec<(usize, Vec3)>; 2],
     index: HashMap<String, usize>,
     pub arms: [Arm; 2],
 }
@@ -107,9 +110,18 @@ impl Skeleton {
             offsets,
             bind,
             sites,
+            hand_sites: [Vec::new(), Vec::new()],
             index,
             arms: [placeholder_arm(), placeholder_arm()],
         };
+        for hand in [Hand::Dominant, Hand::Nondominant] {
+            let prefix = format!("H-{}", hand.letter());
+            sk.hand_sites[hand.index()] = sk
+                .site_names(&prefix)
+                .iter()
+                .filter_map(|n| sk.site(n))
+                .collect();
+        }
         let world = sk.world(&sk.bind);
         for hand in [Hand::Dominant, Hand::Nondominant] {
             sk.arms[hand.index()] = sk.build_arm(hand, &world)?;
@@ -196,6 +208,12 @@ impl Skeleton {
         v
     }
 
+    /// The sites of `hand` (names starting `H-` and its letter) as (owner joint, offset), in
+    /// name order.
+    pub fn hand_sites(&self, hand: Hand) -> &[(usize, Vec3)] {
+        &self.hand_sites[hand.index()]
+    }
+
     /// True when `j` lies below `ancestor` in the joint tree.
     pub fn is_below(&self, mut j: usize, ancestor: usize) -> bool {
         while let Some(p) = self.parents.get(j).copied().flatten() {
@@ -240,7 +258,19 @@ impl Skeleton {
     /// A site's position in the frame of `frame_joint` (an ancestor of its owner), with the
     /// joints in between posed by `local`.
     pub fn site_in_frame(&self, local: &[Quat], frame_joint: usize, name: &str) -> Option<Vec3> {
-        let (mut j, mut p) = self.site(name)?;
+        let (j, p) = self.site(name)?;
+        self.point_in_frame(local, frame_joint, j, p)
+    }
+
+    /// Point `p` of joint `j`'s frame in the frame of `frame_joint` (an ancestor of `j`), with
+    /// the joints in between posed by `local`.
+    pub fn point_in_frame(
+        &self,
+        local: &[Quat],
+        frame_joint: usize,
+        mut j: usize,
+        mut p: Vec3,
+    ) -> Option<Vec3> {
         while j != frame_joint {
             let q = local.get(j).copied().unwrap_or(self.bind[j]);
             p = self.offsets[j] + q * p;

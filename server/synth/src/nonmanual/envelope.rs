@@ -63,6 +63,11 @@ impl Envelope {
         self.release_start() + self.release
     }
 
+    /// Whether [`Envelope::at`] can be other than 0 at `t` (the same test it makes).
+    pub fn active(&self, t: f32) -> bool {
+        !(t < self.start || t > self.end())
+    }
+
     /// The amount at time `t`: `start_amount` → `amount` over the attack, held, then down to
     /// `end_amount`; 0 outside (Animgen jumps to `start_amount` and drops from `end_amount`).
     pub fn at(&self, t: f32) -> f32 {

@@ -392,11 +392,7 @@ fn morph_tracks(ids: &[String], envs: &[Envelope], times: &[f32]) -> Vec<MorphTr
             let weight = if mine.is_empty() {
                 Curve::constant(0.0)
             } else {
-                let vals: Vec<f32> = times
-                    .iter()
-                    .map(|&t| mine.iter().map(|e| e.at(t)).sum())
-                    .collect();
-                compress_f32(times, &vals)
+                compress_f32(times, &envelope_sums(&mine, times))
             };
             MorphTrack {
                 morph: id.clone(),
@@ -404,6 +400,36 @@ fn morph_tracks(ids: &[String], envs: &[Envelope], times: &[f32]) -> Vec<MorphTr
             }
         })
         .collect()
+}
+
+/// At each of the (sorted) `times`, the sum of the envelopes' amounts, bit for bit what
+/// `envs.iter().map(|e| e.at(t)).sum()` gives, evaluating each envelope only over the times
+/// it is active (a clip is keyed at 100 per second; an envelope lasts a fraction of it).
+pub(crate) fn envelope_sums(envs: &[&Envelope], times: &[f32]) -> Vec<f32> {
+    // The empty sum (−0.0 in current Rust): where an envelope is inactive the full sum adds
+    // its +0.0, which changes nothing but the sign of a zero.
+    let empty: f32 = std::iter::empty::<f32>().sum();
+    let mut vals = vec![empty; times.len()];
+    let mut active = vec![0usize; times.len()];
+    for e in envs {
+        // `active` is false, then true, then false again along sorted times.
+        let lo = times.partition_point(|&t| t < e.start);
+        let hi = lo + times[lo..].partition_point(|&t| e.active(t));
+        for ((v, n), &t) in vals[lo..hi]
+            .iter_mut()
+            .zip(&mut active[lo..hi])
+            .zip(&times[lo..hi])
+        {
+            *v += e.at(t);
+            *n += 1;
+        }
+    }
+    for (v, &n) in vals.iter_mut().zip(&active) {
+        if n < envs.len() && *v == 0.0 {
+            *v = 0.0;
+        }
+    }
+    vals
 }
 
 /// A curve through the keys with those that their neighbours interpolate dropped.

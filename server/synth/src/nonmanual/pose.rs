@@ -21,7 +21,20 @@ pub struct Hold {
 /// Re-keys every bone track for the new timeline: keys move by the holds before them, and
 /// each hold keeps the pose the sign ended in.
 pub fn retime(clip: &mut Clip, holds: &[Hold]) {
+    // Holds come in sign order, so the ones before a time are a prefix of them: their
+    // extras' running sums (added in the same order as a filtered sum) give the shift.
+    let ordered = holds.windows(2).all(|w| w[0].old_end <= w[1].old_end);
+    let mut prefix: Vec<f32> = Vec::with_capacity(holds.len() + 1);
+    prefix.push(std::iter::empty::<f32>().sum());
+    for h in holds {
+        let last = prefix.last().copied().unwrap_or(0.0);
+        prefix.push(last + h.extra);
+    }
     let map = |t: f32| -> f32 {
+        if ordered {
+            let k = holds.partition_point(|h| h.old_end < t - 1e-6);
+            return t + prefix.get(k).copied().unwrap_or(0.0);
+        }
         t + holds
             .iter()
             .filter(|h| h.old_end < t - 1e-6)
@@ -102,12 +115,6 @@ pub fn apply_pseudomorphs(clip: &mut Clip, envs: &[&Envelope], times: &[f32]) {
         }
     }
     for (joint, parts) in &joints {
-        let delta = |t: f32| -> Quat {
-            parts.iter().fold(Quat::IDENTITY, |q, (axis, share, es)| {
-                let a: f32 = es.iter().map(|e| e.at(t)).sum();
-                q * Quat::from_axis_angle(*axis, a * share)
-            })
-        };
         let compensate = compensating_child(joint);
         for b in clip.bones.iter_mut() {
             let post = b.bone == *joint;
@@ -119,11 +126,36 @@ pub fn apply_pseudomorphs(clip: &mut Clip, envs: &[&Envelope], times: &[f32]) {
             let mut t: Vec<f32> = times.iter().chain(old.times()).copied().collect();
             t.sort_by(f32::total_cmp);
             t.dedup_by(|a, b| (*a - *b).abs() < 1e-5);
+            // Each part's amount at every key (the sum of its envelopes), and its rotation,
+            // made again only where the amount changes (it holds over attacks' sustains and
+            // is 0 outside the envelopes).
+            let sums: Vec<Vec<f32>> = parts
+                .iter()
+                .map(|(_, _, es)| super::envelope_sums(es, &t))
+                .collect();
+            let mut last: Vec<Option<(u32, Quat)>> = vec![None; parts.len()];
+            let mut delta = |i: usize| -> Quat {
+                let mut q = Quat::IDENTITY;
+                for (((axis, share, _), a), memo) in parts.iter().zip(&sums).zip(&mut last) {
+                    let a = a.get(i).copied().unwrap_or(0.0);
+                    let r = match *memo {
+                        Some((bits, r)) if bits == a.to_bits() => r,
+                        _ => {
+                            let r = Quat::from_axis_angle(*axis, a * share);
+                            *memo = Some((a.to_bits(), r));
+                            r
+                        }
+                    };
+                    q *= r;
+                }
+                q
+            };
             let mut cursor = 0;
             let vals: Vec<Quat> = t
                 .iter()
-                .map(|&t| {
-                    let d = delta(t);
+                .enumerate()
+                .map(|(i, &t)| {
+                    let d = delta(i);
                     let was = old.sample_from(t, &mut cursor);
                     if post {
                         (was * d).normalize()
@@ -132,13 +164,13 @@ pub fn apply_pseudomorphs(clip: &mut Clip, envs: &[&Envelope], times: &[f32]) {
                     }
                 })
                 .collect();
-            b.rotation = compress_quat(&t, vals);
+            b.rotation = compress_quat(&t, &vals);
         }
     }
 }
 
 /// A rotation curve with keys that their neighbours interpolate closely dropped.
-fn compress_quat(times: &[f32], vals: Vec<Quat>) -> Curve<Quat> {
+fn compress_quat(times: &[f32], vals: &[Quat]) -> Curve<Quat> {
     crate::keying::compress(times, vals, Quat::IDENTITY)
 }
 
