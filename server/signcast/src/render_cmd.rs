@@ -42,8 +42,8 @@ pub struct RenderArgs {
     #[arg(long, default_value = "upper-body")]
     pub camera: CameraPreset,
     /// Background: an sRGB colour as RRGGBB, or `transparent` (PNG formats).
-    #[arg(long)]
-    pub background: Option<String>,
+    #[arg(long, value_parser = parse_background)]
+    pub background: Option<Background>,
     /// Anti-aliasing samples: 1 or 4 (default: 4 up to 640x360, 1 above).
     #[arg(long)]
     pub msaa: Option<u32>,
@@ -101,8 +101,8 @@ pub fn run(args: RenderArgs) -> anyhow::Result<ExitCode> {
     let (width, height) = args.size;
     let mut settings = RenderSettings::new(width, height, args.fps);
     settings.camera = Camera::Preset(args.camera);
-    if let Some(bg) = &args.background {
-        settings.background = parse_background(bg)?;
+    if let Some(bg) = args.background {
+        settings.background = bg;
     }
     if let Some(m) = args.msaa {
         settings.msaa = m;
@@ -143,7 +143,8 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((dim(w)?, dim(h)?))
 }
 
-fn parse_background(s: &str) -> anyhow::Result<Background> {
+/// Checked by clap, so a bad colour is refused before any work (and without a GPU).
+fn parse_background(s: &str) -> Result<Background, String> {
     if s.eq_ignore_ascii_case("transparent") {
         return Ok(Background::Transparent);
     }
@@ -154,7 +155,7 @@ fn parse_background(s: &str) -> anyhow::Result<Background> {
     };
     match (hex.len(), channel(0), channel(2), channel(4)) {
         (6, Some(r), Some(g), Some(b)) => Ok(Background::Colour([r, g, b])),
-        _ => anyhow::bail!("--background {s:?}: expected RRGGBB (hex) or transparent"),
+        _ => Err(format!("{s:?}: expected RRGGBB (hex) or transparent")),
     }
 }
 

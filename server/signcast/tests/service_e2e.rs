@@ -262,13 +262,23 @@ async fn grpc_stream_burst_and_paced() {
             "speed {speed}: {n} of {} frames",
             cs.frame_count
         );
+        // Frame i is due at the stream's start S + i / rate. S is after `started`, so no frame
+        // may come before started + i / rate (a burst would); and S is at most the earliest
+        // (arrival − i / rate), so lateness measured from that can only be under-stated, never
+        // hidden by a late first frame. The bound is loose for a loaded CI machine.
+        let rate = 25.0 * f64::from(speed);
+        let offset = |i: u32, at: Instant| (at - started).as_secs_f64() - f64::from(i) / rate;
+        let s = times
+            .iter()
+            .map(|&(i, at)| offset(i, at))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            s >= 0.0,
+            "speed {speed}: a frame came {s:.4} s before its time"
+        );
         for &(i, at) in &times {
-            let due = Duration::from_secs_f64(i as f64 / (25.0 * speed as f64));
-            let late = (at - first_at).as_secs_f64() - due.as_secs_f64();
-            assert!(
-                late > -0.005 && late < 0.25,
-                "speed {speed} frame {i}: {late:+.3} s off its time"
-            );
+            let late = offset(i, at) - s;
+            assert!(late < 0.25, "speed {speed} frame {i}: {late:.3} s late");
         }
     }
 }

@@ -10,14 +10,14 @@ use std::sync::Arc;
 use std::sync::atomic::Ordering;
 use std::time::Duration;
 
-use signcast_clip::{Clip, Pose};
+use signcast_clip::Clip;
 use signcast_proto::v1::{self, stream_event::Event};
 use tokio::sync::{OwnedSemaphorePermit, mpsc, watch};
 use tokio::time::Instant;
 
 use super::errors::ApiError;
 use super::metrics::Metrics;
-use super::wire::{self, Plan};
+use super::wire::{self, Ahead, Plan};
 
 /// Events a stream may hold unread before a paced client counts as lagging (about 0.6 s at
 /// 25 fps).
@@ -173,35 +173,44 @@ struct Playing {
     started: usize,
     ended: usize,
     key_sent: bool,
+    /// Clip time of the next sign mark due (start or end); marks are not looked at before.
+    next_mark: f32,
+    ahead: Ahead,
 }
 
-/// The playback clock: clip time = base_time + (now - base_instant) × speed.
+/// The playback clock: clip time = base_time + (now - base_instant) × speed. Kept in f64 so
+/// that due instants do not drift with stream length.
 #[derive(Clone, Copy)]
 struct Clock {
     base_instant: Instant,
-    base_time: f32,
-    speed: f32,
+    base_time: f64,
+    speed: f64,
 }
 
 impl Clock {
-    fn time(&self, now: Instant) -> f32 {
+    fn time(&self, now: Instant) -> f64 {
         self.base_time
             + now
                 .saturating_duration_since(self.base_instant)
-                .as_secs_f32()
+                .as_secs_f64()
                 * self.speed
     }
 
     /// The instant clip time `t` is reached.
-    fn instant(&self, t: f32) -> Instant {
+    fn instant(&self, t: f64) -> Instant {
         let wall = ((t - self.base_time) / self.speed).max(0.0);
-        self.base_instant + Duration::from_secs_f32(wall)
+        self.base_instant + Duration::from_secs_f64(wall)
     }
 
-    fn rebase(&mut self, now: Instant, t: f32) {
+    fn rebase(&mut self, now: Instant, t: f64) {
         self.base_instant = now;
         self.base_time = t;
     }
+}
+
+/// Clip time of frame `index` in f64, for the clock.
+fn frame_time(plan: &Plan, index: usize) -> f64 {
+    index as f64 / f64::from(plan.fps)
 }
 
 /// What woke the stream task.
@@ -225,7 +234,6 @@ struct Task {
     close_when_idle: bool,
     clips_started: u32,
     pending: VecDeque<v1::StreamEvent>,
-    pose: Pose,
     frames_sent: u64,
     frames_skipped: u64,
     lagging: bool,
@@ -249,13 +257,12 @@ impl Task {
             clock: Clock {
                 base_instant: Instant::now(),
                 base_time: 0.0,
-                speed: spec.options.speed,
+                speed: f64::from(spec.options.speed),
             },
             paused: false,
             close_when_idle: spec.close_when_idle,
             clips_started: 0,
             pending: VecDeque::new(),
-            pose: Pose::default(),
             frames_sent: 0,
             frames_skipped: 0,
             lagging: false,
@@ -296,7 +303,7 @@ impl Task {
             let burst_ready = !self.paced() && !self.paused && self.playing.is_some();
             let has_pending = !self.pending.is_empty();
             let due = match (&self.playing, self.paused, self.paced()) {
-                (Some(p), false, true) => Some(self.clock.instant(p.plan.time(p.next))),
+                (Some(p), false, true) => Some(self.clock.instant(frame_time(&p.plan, p.next))),
                 _ => None,
             };
             let far = Instant::now() + Duration::from_secs(3600);
@@ -364,6 +371,8 @@ impl Task {
             started: 0,
             ended: 0,
             key_sent: false,
+            next_mark: f32::NEG_INFINITY,
+            ahead: Ahead::default(),
         });
     }
 
@@ -372,6 +381,9 @@ impl Task {
         let Some(p) = self.playing.as_mut() else {
             return;
         };
+        if !all && t < p.next_mark {
+            return;
+        }
         let signs = &p.plan.clip.signs;
         loop {
             let next_start = signs.get(p.started).filter(|s| all || s.start <= t);
@@ -405,6 +417,12 @@ impl Task {
                 p.ended += 1;
             }
         }
+        let next_start = signs.get(p.started).map_or(f32::INFINITY, |s| s.start);
+        let next_end = signs
+            .get(p.ended)
+            .filter(|_| p.ended < p.started)
+            .map_or(f32::INFINITY, |s| s.end);
+        p.next_mark = next_start.min(next_end);
     }
 
     /// End marks for the signs that have started and not ended.
@@ -459,7 +477,7 @@ impl Task {
                 break;
             };
             let key = !p.key_sent;
-            frames.push(p.plan.frame(p.clip_no, p.next, key, &mut self.pose));
+            frames.push(p.plan.next_frame(p.clip_no, p.next, key, &mut p.ahead));
             p.key_sent = true;
             p.next += 1;
             self.frames_sent += 1;
@@ -489,12 +507,12 @@ impl Task {
         // If this task woke late, frames more than LATE_TOLERANCE past their time are dropped
         // so the stream keeps wall-clock time; a frame only a little late is still sent (the
         // next ones follow at once and catch up), since players buffer against jitter.
-        let t_now = self.clock.time(now) - LATE_TOLERANCE.as_secs_f32() * self.clock.speed;
-        let latest =
-            ((t_now * p.plan.fps + 1e-3).floor().max(0.0) as usize).min(p.plan.frame_count - 1);
+        let t_now = self.clock.time(now) - LATE_TOLERANCE.as_secs_f64() * self.clock.speed;
+        let latest = ((t_now * f64::from(p.plan.fps) + 1e-6).floor().max(0.0) as usize)
+            .min(p.plan.frame_count - 1);
         let index = latest.max(p.next);
         let overdue = index - p.next;
-        let due_at = self.clock.instant(p.plan.time(index));
+        let due_at = self.clock.instant(frame_time(&p.plan, index));
         self.metrics
             .frame_lateness_seconds
             .observe(now.saturating_duration_since(due_at).as_secs_f64());
@@ -503,7 +521,7 @@ impl Task {
         self.marks_until(t, false);
         let p = self.playing.as_mut()?;
         let key = !p.key_sent;
-        let frame = p.plan.frame(p.clip_no, index, key, &mut self.pose);
+        let frame = p.plan.next_frame(p.clip_no, index, key, &mut p.ahead);
         let clip_no = p.clip_no;
         let finished = p.next >= p.plan.frame_count;
         let mut skipped = overdue as u64;
@@ -564,7 +582,7 @@ impl Task {
     fn state_event(&mut self) {
         let state = v1::State {
             paused: self.paused,
-            speed: self.clock.speed,
+            speed: self.clock.speed as f32,
             queued: u32::try_from(self.queue.len()).unwrap_or(u32::MAX),
         };
         self.pending.push_back(event(Event::State(state)));
@@ -617,8 +635,9 @@ impl Task {
                         let over = p.plan.clip.signs.partition_point(|s| s.end <= t);
                         p.started = over;
                         p.ended = over;
+                        p.next_mark = f32::NEG_INFINITY;
                     }
-                    self.clock.rebase(now, t);
+                    self.clock.rebase(now, f64::from(t));
                 }
                 self.state_event();
             }
@@ -629,7 +648,7 @@ impl Task {
                     self.clock.time(now)
                 };
                 self.clock.rebase(now, t);
-                self.clock.speed = s;
+                self.clock.speed = f64::from(s);
                 self.state_event();
             }
         }
@@ -840,6 +859,50 @@ mod tests {
         assert_eq!(end.reason, v1::end::Reason::Lagging as i32);
         assert!(end.frames_skipped > 0);
         assert_eq!(metrics.lag_events.load(Ordering::Relaxed), 1);
+    }
+
+    /// A client that reads as frames come keeps up: never told it lags, every frame accounted
+    /// for, and no frame sent before its wall-clock time (a burst would fail that at once).
+    #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+    async fn paced_client_that_reads_keeps_up_and_frames_keep_wall_clock_time() {
+        for speed in [1.0f32, 2.0] {
+            let (mut spec, _phase, metrics) =
+                spec(v1::Mode::Paced, v1::LagPolicy::End, vec![clip(1.0)]);
+            spec.options.speed = speed;
+            let started = Instant::now();
+            let mut rx = spawn(spec, None);
+            let mut frames = Vec::new();
+            let mut events = Vec::new();
+            while let Some(ev) = rx.recv().await {
+                let at = Instant::now();
+                let e = ev.event.unwrap();
+                if let Event::Frames(b) = &e {
+                    frames.extend(b.frames.iter().map(|f| (f.index, at)));
+                }
+                events.push(e);
+            }
+            assert!(
+                !events.iter().any(|e| matches!(e, Event::Lagging(_))),
+                "speed {speed}: a reading client was told it lags"
+            );
+            let Some(Event::End(end)) = events.last() else {
+                panic!("speed {speed}: {events:?}")
+            };
+            assert_eq!(end.reason, v1::end::Reason::Completed as i32);
+            assert_eq!(end.frames_sent as usize, frames.len());
+            assert_eq!(end.frames_sent + end.frames_skipped, 25, "speed {speed}");
+            assert_eq!(metrics.lag_events.load(Ordering::Relaxed), 0);
+            let rate = 25.0 * f64::from(speed);
+            for &(i, at) in &frames {
+                // Due at the stream's start (after `started`) + i / rate.
+                let due = Duration::from_secs_f64(f64::from(i) / rate);
+                assert!(
+                    at.duration_since(started) >= due,
+                    "speed {speed}: frame {i} came {:?} after the start, before its time {due:?}",
+                    at.duration_since(started)
+                );
+            }
+        }
     }
 
     #[tokio::test]
