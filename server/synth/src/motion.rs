@@ -633,7 +633,19 @@ impl Planner<'_> {
                 location,
             } => {
                 let start = st.pose.clone();
-                let mut cfg = st.cfg.clone();
+                // Inner motion first, from the current pose: a posture change inside it (a
+                // nested target, as in `boat`) is what this target's own configuration
+                // builds on.
+                let mut sub = State {
+                    pose: start.clone(),
+                    cfg: st.cfg.clone(),
+                };
+                let mut tt = t0;
+                let mut inner = Vec::new();
+                self.plan(motion, &mut sub, &mut tt, &mut inner);
+                let inner_end = sub.pose.clone();
+                let inner_changed = sub.cfg != st.cfg;
+                let mut cfg = sub.cfg;
                 let mut tmp = cfg.clone();
                 let changed = if self.passive {
                     posture::apply_split_items(&mut tmp, hand_configs, self.hand)
@@ -653,21 +665,19 @@ impl Planner<'_> {
                     && !(self.literal_split
                         && self.hand == Hand::Nondominant
                         && (posture::has_split(hand_configs) || !shared_orientation));
-                let rot = if mirror_cfg && !self.mirror {
-                    posture::hand_rotation_parallel(self.sk, self.hand, &cfg)
+                let (rot, fingers) = if inner_changed && !changed {
+                    // Only the inner motion changes the posture: the hand keeps what it ends
+                    // in, which was resolved with that change's own mirroring (`bake`: the
+                    // other hand's shared `extfidir="l"` is mirrored there, not here).
+                    (inner_end.rot, inner_end.fingers.clone())
                 } else {
-                    posture::hand_rotation(self.sk, self.hand, &cfg, mirror_cfg)
+                    let rot = if mirror_cfg && !self.mirror {
+                        posture::hand_rotation_parallel(self.sk, self.hand, &cfg)
+                    } else {
+                        posture::hand_rotation(self.sk, self.hand, &cfg, mirror_cfg)
+                    };
+                    (rot, posture::finger_rotations(self.shaper, self.hand, &cfg))
                 };
-                let fingers = posture::finger_rotations(self.shaper, self.hand, &cfg);
-                // Inner motion first, from the current pose.
-                let mut sub = State {
-                    pose: start.clone(),
-                    cfg: st.cfg.clone(),
-                };
-                let mut tt = t0;
-                let mut inner = Vec::new();
-                self.plan(motion, &mut sub, &mut tt, &mut inner);
-                let inner_end = sub.pose.clone();
                 // Where the posture change puts the wrist: the palm centre stays put unless a
                 // location says otherwise.
                 let meet = match (location, self.partner) {
