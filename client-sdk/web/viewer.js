@@ -20,7 +20,7 @@ const ui = {
 
 // State the page exposes for tests and debugging (window.signcastViewer.state).
 const state = {
-  avatarLoaded: false, avatar: null, connected: false, ended: false, error: null,
+  avatarLoaded: false, avatar: null, connected: false, ended: false, error: null, warnings: [],
   framesReceived: 0, framesShown: 0, playing: false, time: 0, duration: 0, caption: '',
   signEvents: [], boundBones: 0, boundMorphs: 0,
 };
@@ -130,6 +130,9 @@ function onEvent(ev) {
     for (const s of clip.signs || []) spans.push({ gloss: s.gloss, start: clipOffset + (s.start || 0), end: clipOffset + (s.end || 0) });
     state.duration = clipOffset + (clip.duration || 0);
     ui.seek.max = String(state.duration);
+    // Performed in part (e.g. a nonmanual this avatar lacks): say so rather than stay silent.
+    state.warnings.push(...(clip.warnings || []));
+    if (state.warnings.length) setStatus(`performed in part: ${state.warnings.join('; ')}`);
   } else if (ev.frames) {
     for (const f of ev.frames.frames || []) {
       const rots = f.rotations || [], ws = f.morph_weights || [];
@@ -148,7 +151,8 @@ function onEvent(ev) {
     state.signEvents.push({ kind: ev.sign.kind || 0, gloss: ev.sign.gloss, time: clipOffset + (ev.sign.time || 0) });
   } else if (ev.end) {
     state.ended = true;
-    setStatus(`stream complete: ${state.framesReceived} frames, ${spans.length} signs`);
+    const partly = state.warnings.length ? `; performed in part: ${state.warnings.join('; ')}` : '';
+    setStatus(`stream complete: ${state.framesReceived} frames, ${spans.length} signs${partly}`);
   } else if (ev.error) {
     state.error = ev.error;
     setStatus(`server error ${ev.error.code}: ${ev.error.message}`);
@@ -161,7 +165,7 @@ let socket = null, autoplay = false;
 function start() {
   if (socket) socket.close();
   header = null; clip = null; clipOffset = 0; frames = []; spans = [];
-  Object.assign(state, { connected: false, ended: false, error: null, framesReceived: 0, framesShown: 0, time: 0, duration: 0, signEvents: [], caption: '' });
+  Object.assign(state, { connected: false, ended: false, error: null, framesReceived: 0, framesShown: 0, time: 0, duration: 0, signEvents: [], caption: '', warnings: [] });
   autoplay = true;
   setPlaying(false);
   socket = new WebSocket(wsUrl);

@@ -71,3 +71,79 @@ fn nonmanuals_reach_the_clip_the_service_sends() {
         "a nod moves the head or neck: {moving:?}"
     );
 }
+
+/// A mouth gesture the avatar has no morphs for is performed in part: the client is told so,
+/// with the clip (HTTP JSON) and with the clip's start event (WebSocket), and the hands still
+/// sign. A fully performed sign carries no warning.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_nonmanual_performed_in_part_is_told_to_the_client() {
+    use futures_util::{SinkExt, StreamExt};
+    use tokio_tungstenite::tungstenite::Message;
+
+    let avatars = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../avatars");
+    let server = Server::start(&avatars, &[]);
+    let partial = sign("<hnm_mouthgesture tag=\"D01\"/>");
+
+    let http = server.http;
+    let body = |sigml: &str| serde_json::json!({"avatar": "default", "sigml": sigml, "fps": 25});
+    let (full_body, partial_body) = (body(&sign("")), body(&partial));
+    let (plain, told) = tokio::task::spawn_blocking(move || {
+        (
+            post_json(http, "/v1/animate", &full_body),
+            post_json(http, "/v1/animate", &partial_body),
+        )
+    })
+    .await
+    .unwrap();
+    assert_eq!(plain.0, 200, "{}", plain.1);
+    assert!(
+        plain.1["warnings"].as_array().is_none_or(|w| w.is_empty()),
+        "{}",
+        plain.1["warnings"]
+    );
+    assert_eq!(told.0, 200, "{}", told.1);
+    let warnings = told.1["warnings"].as_array().cloned().unwrap_or_default();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.as_str().is_some_and(|w| w.contains("D01"))),
+        "HTTP: {warnings:?}"
+    );
+    assert!(
+        !told.1["moving_bones"].as_array().unwrap().is_empty(),
+        "the hands still sign"
+    );
+
+    let (mut ws, _) = tokio_tungstenite::connect_async(server.ws_url())
+        .await
+        .unwrap();
+    let start = serde_json::json!({"start": {"avatar": "default", "sigml": partial,
+        "close_when_idle": true, "options": {"mode": 1, "fps": 25}}});
+    ws.send(Message::Text(start.to_string().into()))
+        .await
+        .unwrap();
+    let mut clip_start = None;
+    while let Some(msg) = ws.next().await {
+        match msg.unwrap() {
+            Message::Text(t) => {
+                let v: serde_json::Value = serde_json::from_str(t.as_str()).unwrap();
+                if let Some(c) = v.get("clip_start") {
+                    clip_start = Some(c.clone());
+                }
+            }
+            Message::Close(_) => break,
+            _ => {}
+        }
+    }
+    let clip_start = clip_start.expect("a clip_start event");
+    let warnings = clip_start["warnings"]
+        .as_array()
+        .cloned()
+        .unwrap_or_default();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.as_str().is_some_and(|w| w.contains("D01"))),
+        "WebSocket: {clip_start}"
+    );
+}

@@ -88,7 +88,11 @@ impl From<AnimateError> for ApiError {
 /// synthesise on the avatar's prepared rig, and put the tracks in the avatar's rig order.
 /// Strict: any error in any sign fails the request, naming the sign and its position. Pure
 /// and synchronous; callers run it off the async threads.
-pub fn animate(avatar: &AvatarEntry, sigml: &[u8], limits: &Limits) -> Result<Clip, AnimateError> {
+pub fn animate(
+    avatar: &AvatarEntry,
+    sigml: &[u8],
+    limits: &Limits,
+) -> Result<Animated, AnimateError> {
     if sigml.len() > limits.max_sigml_bytes {
         return Err(AnimateError::TooLarge {
             size: sigml.len(),
@@ -131,7 +135,7 @@ pub fn animate(avatar: &AvatarEntry, sigml: &[u8], limits: &Limits) -> Result<Cl
         });
     }
     for w in &synthesis.warnings {
-        tracing::warn!(avatar = %avatar.name, "performed in part: {w}");
+        tracing::info!(avatar = %avatar.name, "performed in part: {w}");
     }
     let clip = conform(synthesis.clip, avatar);
     if clip.duration.is_nan() || clip.duration > limits.max_clip_seconds {
@@ -140,7 +144,18 @@ pub fn animate(avatar: &AvatarEntry, sigml: &[u8], limits: &Limits) -> Result<Cl
             limit: limits.max_clip_seconds,
         });
     }
-    Ok(clip)
+    Ok(Animated {
+        clip,
+        warnings: synthesis.warnings,
+    })
+}
+
+/// A clip and what of its SiGML was performed only in part (nothing failed: a failure is an
+/// error). The warnings go to the client with the clip.
+#[derive(Debug)]
+pub struct Animated {
+    pub clip: Clip,
+    pub warnings: Vec<String>,
 }
 
 /// Name a front-end error: malformed XML, invalid HamNoSys (in an `hns_sign`), or other

@@ -5,7 +5,6 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use signcast_clip::Clip;
 use signcast_proto::v1::{self, session_command::Command};
 use tokio::sync::mpsc;
 
@@ -14,13 +13,14 @@ use super::animate::animate;
 use super::errors::{ApiError, Kind};
 use super::registry::AvatarEntry;
 use super::streaming::{self, Control, Options, Phase, Slot, Spec};
+use super::wire::Synthesized;
 
 /// Synthesise `sigml` for `avatar` on a blocking thread, within the request timeout.
 pub async fn synthesize(
     app: &App,
     avatar: &Arc<AvatarEntry>,
     sigml: String,
-) -> Result<Arc<Clip>, ApiError> {
+) -> Result<Synthesized, ApiError> {
     if sigml.len() > app.limits.max_sigml_bytes {
         return Err(ApiError::new(
             Kind::TooLarge,
@@ -49,7 +49,11 @@ pub async fn synthesize(
     app.metrics
         .synthesis_seconds
         .observe(started.elapsed().as_secs_f64());
-    Ok(Arc::new(result?))
+    let animated = result?;
+    Ok(Synthesized {
+        clip: Arc::new(animated.clip),
+        warnings: animated.warnings.into(),
+    })
 }
 
 pub fn find_avatar(app: &App, name: &str) -> Result<Arc<AvatarEntry>, ApiError> {

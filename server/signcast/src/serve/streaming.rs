@@ -17,7 +17,7 @@ use tokio::time::Instant;
 
 use super::errors::ApiError;
 use super::metrics::Metrics;
-use super::wire::{self, Ahead, Plan};
+use super::wire::{self, Ahead, Plan, Synthesized};
 
 /// Events a stream may hold unread before a paced client counts as lagging (about 0.6 s at
 /// 25 fps).
@@ -99,7 +99,7 @@ pub fn check_speed(speed: f32) -> Result<f32, ApiError> {
 /// What a session tells its stream task.
 #[derive(Debug)]
 pub enum Control {
-    Enqueue(Arc<Clip>),
+    Enqueue(Synthesized),
     /// A command failed (e.g. bad SiGML): report it in order, carry on.
     Error(ApiError),
     Interrupt,
@@ -138,7 +138,7 @@ impl Drop for Slot {
 pub struct Spec {
     pub header: v1::StreamHeader,
     pub options: Options,
-    pub clips: Vec<Arc<Clip>>,
+    pub clips: Vec<Synthesized>,
     /// End with `completed` once nothing is playing or queued (and no control is open).
     pub close_when_idle: bool,
     pub metrics: Arc<Metrics>,
@@ -227,7 +227,7 @@ struct Task {
     out: mpsc::Sender<v1::StreamEvent>,
     options: Options,
     header: Option<v1::StreamHeader>,
-    queue: VecDeque<Arc<Clip>>,
+    queue: VecDeque<Synthesized>,
     playing: Option<Playing>,
     clock: Clock,
     paused: bool,
@@ -357,7 +357,7 @@ impl Task {
         }
     }
 
-    fn start_clip(&mut self, clip: Arc<Clip>) {
+    fn start_clip(&mut self, clip: Synthesized) {
         let plan = Plan::new(clip, self.options.fps);
         let clip_no = self.clips_started;
         self.clips_started += 1;
@@ -765,7 +765,7 @@ mod tests {
         let spec = Spec {
             header: v1::StreamHeader::default(),
             options,
-            clips,
+            clips: clips.into_iter().map(Synthesized::from).collect(),
             close_when_idle: true,
             metrics: metrics.clone(),
             phase,

@@ -30,10 +30,28 @@ pub struct Ahead {
 /// Frames sampled per chunk.
 const AHEAD: usize = 25;
 
+/// A synthesised clip, shared by the streams and requests that send it, with what of its
+/// SiGML was performed only in part.
+#[derive(Debug, Clone)]
+pub struct Synthesized {
+    pub clip: Arc<Clip>,
+    pub warnings: Arc<[String]>,
+}
+
+impl From<Arc<Clip>> for Synthesized {
+    fn from(clip: Arc<Clip>) -> Self {
+        Self {
+            clip,
+            warnings: Arc::from([]),
+        }
+    }
+}
+
 /// A clip ready to be sent at one frame rate.
 #[derive(Debug)]
 pub struct Plan {
     pub clip: Arc<Clip>,
+    pub warnings: Arc<[String]>,
     pub fps: f32,
     pub frame_count: usize,
     pub moving_bones: Vec<usize>,
@@ -41,7 +59,8 @@ pub struct Plan {
 }
 
 impl Plan {
-    pub fn new(clip: Arc<Clip>, fps: f32) -> Self {
+    pub fn new(clip: impl Into<Synthesized>, fps: f32) -> Self {
+        let Synthesized { clip, warnings } = clip.into();
         let moving_bones = clip.moving_bones();
         let moving_morphs = clip
             .morphs
@@ -57,6 +76,7 @@ impl Plan {
         let frame_count = clip.frame_count(fps);
         Self {
             clip,
+            warnings,
             fps,
             frame_count,
             moving_bones,
@@ -77,6 +97,7 @@ impl Plan {
             moving_bones: indices(&self.moving_bones),
             moving_morphs: indices(&self.moving_morphs),
             signs: spans(&self.clip),
+            warnings: self.warnings.to_vec(),
         }
     }
 
@@ -179,6 +200,7 @@ impl Plan {
             frames: (0..self.frame_count)
                 .map(|i| self.frame(0, i, i == 0, &mut cursors))
                 .collect(),
+            warnings: self.warnings.to_vec(),
         }
     }
 }
