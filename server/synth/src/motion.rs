@@ -7,8 +7,8 @@ use std::f32::consts::{PI, TAU};
 
 use glam::{Quat, Vec3};
 use signcast_sigml::document::{
-    CircularMotion, DirectedMotion, Direction8, HandConfig, Location, Motion, MotionKind,
-    Repetition, SimpleLocation, Size, WristMotionKind, ZigzagStyle,
+    BodyLocation, CircularMotion, DirectedMotion, Direction8, HandConfig, HandLocation, Location,
+    Motion, MotionKind, Repetition, Side, SimpleLocation, Size, WristMotionKind, ZigzagStyle,
 };
 
 use crate::fingers::{FingerShaper, blend_into};
@@ -373,6 +373,19 @@ pub struct Planner<'a> {
     /// Mirror the hand configuration left/right (the other hand of a two-handed sign, also
     /// when its movements are parallel).
     pub mirror_config: bool,
+    /// How the hands of a two-handed sign began: what a later hand constellation with neither
+    /// sites nor a location brings them back to (`None`: it leaves the hands where they are).
+    pub rejoin: Option<Rejoin>,
+}
+
+/// The hands' first relation in a two-handed sign, to which a later bare hand constellation
+/// returns (measured: `cricket` and `differences` come back to their first sites, `absorb`,
+/// `fight` and `opendoors` meet side by side where the sign began).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rejoin {
+    /// The sign's first constellation's sites (the first on the non-dominant hand); without
+    /// them the hands meet side by side.
+    pub sites: Option<(HandLocation, HandLocation)>,
 }
 
 /// The state of a hand while its motions are planned.
@@ -380,6 +393,9 @@ pub struct Planner<'a> {
 pub struct State {
     pub pose: HandPose,
     pub cfg: HandConfig,
+    /// Where a target last put the pair of hands together (a later bare constellation is
+    /// made there); `None`: where the sign began.
+    pub place: Option<Vec3>,
 }
 
 impl Planner<'_> {
@@ -541,6 +557,12 @@ impl Planner<'_> {
                 }
             }
             MotionKind::Par(ms) => {
+                // A bare constellation beside a parallel movement leaves the place to that
+                // movement (measured on `carrom`: the hands move in but stay apart).
+                let inner = Planner {
+                    rejoin: None,
+                    ..self.clone_ref()
+                };
                 let start = st.pose.clone();
                 let mut parts = Vec::new();
                 let mut cfg = st.cfg.clone();
@@ -548,10 +570,11 @@ impl Planner<'_> {
                     let mut sub = State {
                         pose: start.clone(),
                         cfg: st.cfg.clone(),
+                        place: st.place,
                     };
                     let mut tt = t0;
                     let mut items = Vec::new();
-                    self.plan(c, &mut sub, &mut tt, &mut items);
+                    inner.plan(c, &mut sub, &mut tt, &mut items);
                     if sub.cfg != st.cfg {
                         cfg = sub.cfg.clone();
                     }
@@ -639,12 +662,14 @@ impl Planner<'_> {
                 let mut sub = State {
                     pose: start.clone(),
                     cfg: st.cfg.clone(),
+                    place: st.place,
                 };
                 let mut tt = t0;
                 let mut inner = Vec::new();
                 self.plan(motion, &mut sub, &mut tt, &mut inner);
                 let inner_end = sub.pose.clone();
                 let inner_changed = sub.cfg != st.cfg;
+                let home = sub.place.or(self.home);
                 let mut cfg = sub.cfg;
                 let mut tmp = cfg.clone();
                 let changed = if self.passive {
@@ -678,13 +703,24 @@ impl Planner<'_> {
                     };
                     (rot, posture::finger_rotations(self.shaper, self.hand, &cfg))
                 };
+                // A bare constellation (neither sites nor a location) returns to how the sign
+                // began.
+                let rejoin = match location {
+                    Some(Location::Constellation(c))
+                        if c.sites.is_none() && c.location.is_none() =>
+                    {
+                        self.rejoin.as_ref()
+                    }
+                    _ => None,
+                };
                 // Where the posture change puts the wrist: the palm centre stays put unless a
                 // location says otherwise.
                 let meet = match (location, self.partner) {
                     (Some(Location::Constellation(c)), Some(partner))
                         if self.hand == Hand::Dominant =>
                     {
-                        c.sites.as_ref().map(|(a, b)| {
+                        let sites = c.sites.as_ref().or(rejoin.and_then(|r| r.sites.as_ref()));
+                        sites.map(|(a, b)| {
                             // As for a sign's first constellation: the first site is on the
                             // other hand.
                             let other = eval_items(partner, t1, &st.pose);
@@ -710,13 +746,12 @@ impl Planner<'_> {
                 };
                 // The other hand of a two-handed constellation puts its own site (the first
                 // of the pair) at the constellation's location, or, without one, back where
-                // the sign began (measured on `boat`: the hands come back down to meet; with
-                // neither sites nor a location the hands stay apart, as in `carrom`).
+                // the sign began (measured on `boat`: the hands come back down to meet).
                 let meet = meet.or_else(|| match location {
                     Some(Location::Constellation(c))
                         if self.hand == Hand::Nondominant
                             && !self.passive
-                            && (c.sites.is_some() || c.location.is_some()) =>
+                            && (c.sites.is_some() || c.location.is_some() || rejoin.is_some()) =>
                     {
                         let point = c
                             .location
@@ -732,16 +767,17 @@ impl Planner<'_> {
                                 }
                                 location::body_target(self.sk, self.rest, self.space, &b).point
                             })
-                            .or(self.home)?;
+                            .or(home)?;
                         let gap = if c.contact == Some(signcast_sigml::document::HandContact::Close)
                         {
                             0.02
                         } else {
                             0.0
                         };
+                        let sites = c.sites.as_ref().or(rejoin.and_then(|r| r.sites.as_ref()));
                         Some(Target {
                             point: point + Vec3::new(gap, 0.0, 0.0),
-                            hand_point: match &c.sites {
+                            hand_point: match sites {
                                 Some((a, _)) => HandPoint::Sites(location::hand_sites(a)),
                                 None => HandPoint::Palm,
                             },
@@ -749,6 +785,35 @@ impl Planner<'_> {
                     }
                     _ => None,
                 });
+                // Without sites to join, each hand comes to where the pair was placed, side by
+                // side and meeting in the middle, as for a sign's first constellation. The
+                // target's own movement still takes the pair up or down, in or out (measured on
+                // `carry`: the touching palms end one move below the shoulders).
+                let moved = inner_end.wrist - start.wrist;
+                let side_by_side = rejoin
+                    .filter(|r| r.sites.is_none())
+                    .and(home)
+                    .filter(|_| !self.passive)
+                    .map(|home| {
+                        let home = home + Vec3::new(0.0, moved.y, moved.z);
+                        let gap = match location {
+                            Some(Location::Constellation(c))
+                                if c.contact
+                                    == Some(signcast_sigml::document::HandContact::Close) =>
+                            {
+                                0.06
+                            }
+                            _ => 0.0,
+                        };
+                        (home, gap)
+                    });
+                let meet = match side_by_side {
+                    Some((home, _)) => Some(Target {
+                        point: home,
+                        hand_point: HandPoint::Palm,
+                    }),
+                    None => meet,
+                };
                 let target_wrist = match meet.or_else(|| {
                     location
                         .as_ref()
@@ -757,7 +822,15 @@ impl Planner<'_> {
                 }) {
                     Some(target) => {
                         let mut w = self.wrist_for(&target, rot, &fingers, &cfg);
-                        if let Some(Location::BodyArm(b)) = location
+                        if let Some((home, gap)) = side_by_side {
+                            let toward = if self.hand == Hand::Dominant {
+                                1.0
+                            } else {
+                                -1.0
+                            };
+                            let reach = self.reach_along(rot, &fingers, Vec3::X * toward);
+                            w.x = home.x - toward * (gap * 0.5 + reach);
+                        } else if let Some(Location::BodyArm(b)) = location
                             && self.both
                             && b.side.is_none()
                             && target.hand_point == HandPoint::Palm
@@ -816,6 +889,13 @@ impl Planner<'_> {
                 };
                 st.pose = item.eval(t1);
                 st.cfg = cfg;
+                st.place = sub.place;
+                if let Some(l) = location
+                    && self.pair_middle(l)
+                    && let Some(target) = self.target_of(l)
+                {
+                    st.place = Some(target.point);
+                }
                 out.push(item);
             }
         }
@@ -840,6 +920,7 @@ impl Planner<'_> {
             home: self.home,
             both: self.both,
             mirror_config: self.mirror_config,
+            rejoin: self.rejoin.clone(),
         }
     }
 
@@ -1021,9 +1102,25 @@ impl Planner<'_> {
             .collect()
     }
 
+    /// Whether `loc` sends both hands to one place in the body's middle (see
+    /// [`Planner::target_of`]).
+    fn pair_middle(&self, loc: &Location) -> bool {
+        self.both
+            && matches!(loc, Location::BodyArm(b)
+                if matches!(b.side, Some(Side::RightBeside) | Some(Side::LeftBeside)))
+    }
+
     /// Where a location inside a motion puts this hand.
     pub fn target_of(&self, loc: &Location) -> Option<Target> {
+        // Both hands sent to a column beside the body meet at the site's middle instead
+        // (measured on `carry`, `eid` and `carpenter`: the palms come together at x = 0; an
+        // `_at` column still mirrors, as in `ballon` and `research`).
+        let pair_middle = self.pair_middle(loc);
         let body = match loc {
+            Location::BodyArm(b) if pair_middle => Some(BodyLocation {
+                side: None,
+                ..b.clone()
+            }),
             Location::BodyArm(b) => Some(b.clone()),
             Location::Split {
                 dominant,
@@ -1045,7 +1142,11 @@ impl Planner<'_> {
         let mut t = location::body_target(self.sk, self.rest, self.space, &body);
         // A constellation's location is one place for the pair of hands (measured on `eid`:
         // both hands go to the right shoulder); other locations mirror for the other hand.
-        if self.mirror && !matches!(loc, Location::Constellation(_)) {
+        if pair_middle {
+            // The body's middle also for a site that comes in pairs (`carpenter`'s
+            // shouldertop).
+            t.point.x = 0.0;
+        } else if self.mirror && !matches!(loc, Location::Constellation(_)) {
             t.point.x = -t.point.x;
         }
         Some(t)

@@ -143,16 +143,7 @@ pub fn has_split(items: &[HandConfigItem]) -> bool {
 /// The world rotation of a hand for a configuration. `mirror` mirrors the written directions
 /// left/right (the non-dominant hand of a symmetric sign).
 pub fn hand_rotation(sk: &Skeleton, hand: Hand, cfg: &HandConfig, mirror: bool) -> Quat {
-    let finger = dir_of(
-        cfg.extfidir.map(|d| d.code()),
-        cfg.second_extfidir.map(|d| d.code()),
-    )
-    .unwrap_or(Vec3::Z);
-    let palm_code = dir_of(
-        cfg.palmor.map(|d| d.code()),
-        cfg.second_palmor.map(|d| d.code()),
-    )
-    .unwrap_or(Vec3::NEG_Y);
+    let (finger, palm_code) = written_directions(cfg);
     let mut palm = orientation::palm_direction(finger, palm_code);
     let mut finger = finger;
     if mirror {
@@ -167,6 +158,14 @@ pub fn hand_rotation(sk: &Skeleton, hand: Hand, cfg: &HandConfig, mirror: bool) 
 /// that allows (measured: `spelling`'s palms face each other, `chase`'s hands both point
 /// left with the palms down).
 pub fn hand_rotation_parallel(sk: &Skeleton, hand: Hand, cfg: &HandConfig) -> Quat {
+    let (finger, palm_code) = written_directions(cfg);
+    let palm = orientation::mirror(orientation::palm_direction(finger, palm_code));
+    orientation::hand_rotation(finger, palm, sk.arms[hand.index()].palm_local)
+}
+
+/// The written extended-finger direction and palm-orientation code of a configuration (with
+/// their between-values), forward and palm down when not written.
+fn written_directions(cfg: &HandConfig) -> (Vec3, Vec3) {
     let finger = dir_of(
         cfg.extfidir.map(|d| d.code()),
         cfg.second_extfidir.map(|d| d.code()),
@@ -177,8 +176,7 @@ pub fn hand_rotation_parallel(sk: &Skeleton, hand: Hand, cfg: &HandConfig) -> Qu
         cfg.second_palmor.map(|d| d.code()),
     )
     .unwrap_or(Vec3::NEG_Y);
-    let palm = orientation::mirror(orientation::palm_direction(finger, palm_code));
-    orientation::hand_rotation(finger, palm, sk.arms[hand.index()].palm_local)
+    (finger, palm_code)
 }
 
 fn dir_of(first: Option<&str>, second: Option<&str>) -> Option<Vec3> {

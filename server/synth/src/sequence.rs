@@ -380,6 +380,27 @@ fn plan_manual(
         _ => body_point(&neutral, Hand::Dominant, false).point,
     };
 
+    // What a later bare hand constellation returns to: the first constellation's sites, or
+    // the hands side by side where a two-handed sign began.
+    let rejoin = match &m.location {
+        _ if !nd_active => None,
+        Some(Location::Constellation(c)) => Some(motion::Rejoin {
+            sites: c.sites.clone(),
+        }),
+        // Each hand's location is a site of the other hand: the dominant hand's is on the
+        // non-dominant one (measured on `appointment` and `vote`).
+        Some(Location::Split {
+            dominant: SimpleLocation::Hand(d),
+            nondominant: SimpleLocation::Hand(n),
+        }) => Some(motion::Rejoin {
+            sites: Some((d.clone(), n.clone())),
+        }),
+        Some(Location::BodyArm(_)) | None | Some(Location::Named(_)) if both => {
+            Some(motion::Rejoin { sites: None })
+        }
+        _ => None,
+    };
+
     // Transition into the initial posture, then the motions.
     let has_motion = !m.motions.is_empty();
     let trans_profile = if has_motion {
@@ -410,10 +431,12 @@ fn plan_manual(
         State {
             pose: init[0].clone(),
             cfg: cfg[0].clone(),
+            place: None,
         },
         State {
             pose: init[1].clone(),
             cfg: cfg[1].clone(),
+            place: None,
         },
     ];
     let mut ends = [t_motion, t_motion];
@@ -445,6 +468,7 @@ fn plan_manual(
         p.mirror_ud = h == 1 && both && m.hands.ud_symm;
         p.home = Some(home);
         p.both = both;
+        p.rejoin = rejoin.clone();
         let target = if h == 1 && !nd_active {
             rig.wait[1].clone()
         } else {
@@ -589,6 +613,7 @@ fn make_planner<'a>(
         home: None,
         both: false,
         mirror_config: mirror,
+        rejoin: None,
     }
 }
 
@@ -721,6 +746,7 @@ pub fn wait_posture(
             home: None,
             both: false,
             mirror_config: false,
+            rejoin: None,
         };
         let wrist = planner.wrist_for(
             &Target {
