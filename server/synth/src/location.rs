@@ -212,6 +212,24 @@ pub fn body_target(sk: &Skeleton, rest: &World, sp: &Space, loc: &BodyLocation) 
     }
 }
 
+/// Where a two-handed constellation at a body location sits. At `shouldertop` with no side it
+/// stays in the middle, at the ordinary depth but shouldertop height (measured: `rectangle`'s
+/// index tips at exactly that height and depth; `classroom` and `kerala` 4–5 cm above the
+/// shoulders row). A touch there has no measured case and keeps to the shoulders row.
+pub fn constellation_point(sk: &Skeleton, rest: &World, sp: &Space, loc: &BodyLocation) -> Vec3 {
+    let central_top = loc.location == Some(BodySite::Shouldertop) && loc.side.is_none();
+    if central_top && loc.contact != Some(BodyContact::Touch) {
+        let mut p = body_target(sk, rest, sp, loc).point;
+        p.x = 0.0;
+        return p;
+    }
+    let mut loc = loc.clone();
+    if central_top {
+        loc.location = Some(BodySite::Shoulders);
+    }
+    body_target(sk, rest, sp, &loc).point
+}
+
 fn single_body_target(
     sk: &Skeleton,
     rest: &World,

@@ -757,15 +757,7 @@ impl Planner<'_> {
                             .location
                             .as_ref()
                             .map(|b| {
-                                let mut b = b.clone();
-                                if b.location
-                                    == Some(signcast_sigml::document::BodySite::Shouldertop)
-                                    && b.side.is_none()
-                                {
-                                    b.location =
-                                        Some(signcast_sigml::document::BodySite::Shoulders);
-                                }
-                                location::body_target(self.sk, self.rest, self.space, &b).point
+                                location::constellation_point(self.sk, self.rest, self.space, b)
                             })
                             .or(home)?;
                         let gap = if c.contact == Some(signcast_sigml::document::HandContact::Close)
@@ -1035,18 +1027,22 @@ impl Planner<'_> {
         let start_dir = match c.start {
             Some(code) => {
                 let v = palm_code(code);
-                let v = if self.mirror {
-                    orientation::mirror(v)
-                } else {
-                    v
+                let mirrored = |v: Vec3| {
+                    if self.mirror {
+                        orientation::mirror(v)
+                    } else {
+                        v
+                    }
                 };
-                let p = perpendicular(axis, orientation::compass(axis) * v);
                 if axis.y > 0.9 {
-                    // About the vertical the clock is read from above with "up" away from
-                    // the body (measured on `class`: start "d" is the side nearest the chest).
-                    Vec3::new(p.x, p.y, -p.z)
+                    // About the vertical Animgen's clock is a quarter turn on from ours: start
+                    // "d" is the side towards the other hand, like no start at all, and the
+                    // other hand mirrors that (measured on `class`, the corpus's only such
+                    // circle: each hand then moves towards the chest).
+                    let p = perpendicular(axis, orientation::compass(axis) * v);
+                    mirrored(Vec3::new(p.z, p.y, p.x))
                 } else {
-                    p
+                    perpendicular(axis, orientation::compass(axis) * mirrored(v))
                 }
             }
             None => {

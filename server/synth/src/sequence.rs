@@ -299,12 +299,8 @@ fn plan_manual(
             );
         }
         Some(Location::Constellation(c)) => {
-            let mut base = c.location.clone().unwrap_or(neutral.clone());
-            if base.location == Some(BodySite::Shouldertop) && base.side.is_none() {
-                // A constellation sits in the middle, in front of the shoulders.
-                base.location = Some(BodySite::Shoulders);
-            }
-            let centre = body_point(&base, Hand::Dominant, false).point;
+            let base = c.location.clone().unwrap_or(neutral.clone());
+            let centre = location::constellation_point(&rig.sk, &rig.rest, &rig.space, &base);
             // Animgen reads the pair the other way round from sigml.md: the first site is
             // on the non-dominant hand (measured: `advice` puts the dominant's little-finger
             // side on the other palm).
@@ -321,8 +317,21 @@ fn plan_manual(
                     // across the body has its wrist out on its own side).
                     let dsite = location::hand_sites(b);
                     let nsite = location::hand_sites(a);
-                    let n_local =
-                        pn.hand_point_local(&HandPoint::Sites(nsite.clone()), &fingers[1], &cfg[1]);
+                    // At a named location, a pointing or pinching dominant hand acting on a
+                    // flat or closed other hand: Animgen puts that hand's palm centre on the
+                    // location instead (measured: `fall`, `until`, `I`, `slow`, `time`,
+                    // `quarterpast`, `late`, `wall-clock`; where both are alike, as in `parts`
+                    // or `changeback`, or the dominant hand is flat, as in `axe`, the site
+                    // stays there; without a location, `tear` and `writesend` keep the site).
+                    let n_point = if c.location.is_some()
+                        && ends_on_palm(&cfg[1])
+                        && !ends_on_palm(&cfg[0])
+                    {
+                        HandPoint::Palm
+                    } else {
+                        HandPoint::Sites(nsite.clone())
+                    };
+                    let n_local = pn.hand_point_local(&n_point, &fingers[1], &cfg[1]);
                     let np = centre + Vec3::new(gap * 0.5, 0.0, 0.0);
                     init[1] = HandPose {
                         wrist: np - rot[1] * n_local,
@@ -342,8 +351,8 @@ fn plan_manual(
                     );
                 }
                 None => {
-                    // Only the relation is given: the palms at the location's height and
-                    // depth, the hands side by side, meeting in the middle (measured: the
+                    // Only the relation is given: each hand's point (`pair_point`) at the
+                    // location's height and depth, the hands side by side, meeting in the middle (measured: the
                     // dominant hand's furthest point to the left just reaches the middle).
                     let gap = match c.contact {
                         Some(HandContact::Close) => 0.06,
@@ -354,7 +363,7 @@ fn plan_manual(
                             p,
                             &Target {
                                 point: centre,
-                                hand_point: HandPoint::Palm,
+                                hand_point: pair_point(&cfg[h]),
                             },
                             h,
                         );
@@ -371,11 +380,8 @@ fn plan_manual(
     let home = match &m.location {
         Some(Location::BodyArm(b)) => body_point(b, Hand::Dominant, false).point,
         Some(Location::Constellation(c)) => {
-            let mut base = c.location.clone().unwrap_or(neutral.clone());
-            if base.location == Some(BodySite::Shouldertop) && base.side.is_none() {
-                base.location = Some(BodySite::Shoulders);
-            }
-            body_point(&base, Hand::Dominant, false).point
+            let base = c.location.clone().unwrap_or(neutral.clone());
+            location::constellation_point(&rig.sk, &rig.rest, &rig.space, &base)
         }
         _ => body_point(&neutral, Hand::Dominant, false).point,
     };
@@ -770,4 +776,22 @@ pub fn wait_posture(
     });
     let first = out.pop().unwrap_or_else(|| second.clone());
     [first, second]
+}
+
+/// Whether the handshape's own contact point is its palm centre (a flat or closed hand rather
+/// than a pointing or pinching one).
+fn ends_on_palm(cfg: &HandConfig) -> bool {
+    matches!(motion::default_hand_point(cfg).as_slice(), [p] if p == "H-xP")
+}
+
+/// The point of each hand that a constellation without sites puts at its location: the
+/// handshape's own contact point (measured: `rectangle`'s index tips at the location's exact
+/// height and depth, `tuesday`, `everyyear`, `nextyear`, `classroom` closer), but the palm for
+/// a hand whose point is the thumb tip alone (`confuse` has its cee12 palms there).
+fn pair_point(cfg: &HandConfig) -> HandPoint {
+    if matches!(motion::default_hand_point(cfg).as_slice(), [p] if p == "H-x1-TIP") {
+        HandPoint::Palm
+    } else {
+        HandPoint::Default
+    }
 }

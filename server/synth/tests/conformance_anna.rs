@@ -13,12 +13,12 @@ use std::process::Command;
 use signcast_avatar::Avatar;
 use signcast_synth::{Options, Rig, synthesize_with};
 
-/// Median RMS fingertip error, cm: the target 4 is met (2.617 measured with the
+/// Median RMS fingertip error, cm: the target 4 is met (2.569 measured with the
 /// wrist-speed limit on); gate = best reached + ~0.1.
-const GATE_MEDIAN_CM: f64 = 2.7;
-/// p90 of the RMS fingertip error, cm: the target 10 is met (6.71 measured); gate =
+const GATE_MEDIAN_CM: f64 = 2.65;
+/// p90 of the RMS fingertip error, cm: the target 10 is met (6.435 measured); gate =
 /// best reached + ~0.3.
-const GATE_P90_CM: f64 = 7.0;
+const GATE_P90_CM: f64 = 6.75;
 /// Share of signs whose duration is within ±15 % of Animgen's: target and gate 0.90.
 const GATE_DURATION_SHARE: f64 = 0.90;
 /// The limit on a wrist step between frames at 25 fps, metres: met on every sign (the
