@@ -7,16 +7,13 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use glam::Vec3;
-use signcast_synth::{Options, Rig, synthesize_with};
+
+mod common;
 
 /// The non-dominant palm centre and index tip in the last frame of a sign that only holds a
 /// chest constellation with the given handshapes and sites (first site on the other hand).
 fn nondominant_at_chest(dominant: &str, first: &str, second: &str) -> (Vec3, Vec3) {
-    let rig = Rig::from_parts(
-        signcast_synth::testing::tiny_skeleton(),
-        &Default::default(),
-    )
-    .unwrap();
+    let rig = common::tiny_rig();
     let sigml = format!(
         r#"<sigml><hamgestural_sign gloss="t"><sign_manual>
         <split_handconfig>
@@ -34,9 +31,7 @@ fn nondominant_at_chest(dominant: &str, first: &str, second: &str) -> (Vec3, Vec
         </handconstellation>
         </sign_manual></hamgestural_sign></sigml>"#
     );
-    let parsed = signcast_sigml::parse(sigml.as_bytes());
-    let out = synthesize_with(&parsed.document, &rig, &Options::default());
-    assert!(out.failures.is_empty(), "{:?}", out.failures);
+    let out = common::synthesize(&rig, &sigml);
     let last = out.clip.frames(25.0).last().unwrap();
     let world = rig.sk.world(&last.pose.rotations);
     (
@@ -78,11 +73,7 @@ fn flat_hands_keep_the_named_site_on_the_location() {
 /// The dominant palm centre and index tip in the last frame of a sign that only holds a
 /// constellation without sites at `location`.
 fn pair_at(handshape: &str, location: &str) -> (Vec3, Vec3) {
-    let rig = Rig::from_parts(
-        signcast_synth::testing::tiny_skeleton(),
-        &Default::default(),
-    )
-    .unwrap();
+    let rig = common::tiny_rig();
     let sigml = format!(
         r#"<sigml><hamgestural_sign gloss="t"><sign_manual both_hands="true" lr_symm="true">
         <handconfig handshape="{handshape}"/><handconfig extfidir="o"/><handconfig palmor="d"/>
@@ -91,9 +82,7 @@ fn pair_at(handshape: &str, location: &str) -> (Vec3, Vec3) {
         </handconstellation>
         </sign_manual></hamgestural_sign></sigml>"#
     );
-    let parsed = signcast_sigml::parse(sigml.as_bytes());
-    let out = synthesize_with(&parsed.document, &rig, &Options::default());
-    assert!(out.failures.is_empty(), "{:?}", out.failures);
+    let out = common::synthesize(&rig, &sigml);
     let last = out.clip.frames(25.0).last().unwrap();
     let world = rig.sk.world(&last.pose.rotations);
     (
@@ -136,11 +125,6 @@ fn shouldertop_pair_keeps_its_height_in_the_middle() {
 
 /// Both wrists in every frame of a two-handed horizontal circle with the given start.
 fn circle(start: &str) -> Vec<[Vec3; 2]> {
-    let rig = Rig::from_parts(
-        signcast_synth::testing::tiny_skeleton(),
-        &Default::default(),
-    )
-    .unwrap();
     let sigml = format!(
         r#"<sigml><hamgestural_sign gloss="t"><sign_manual both_hands="true" lr_symm="true">
         <handconfig handshape="finger2"/><handconfig extfidir="o"/><handconfig palmor="d"/>
@@ -148,17 +132,7 @@ fn circle(start: &str) -> Vec<[Vec3; 2]> {
         <circularmotion axis="u" {start}/>
         </sign_manual></hamgestural_sign></sigml>"#
     );
-    let parsed = signcast_sigml::parse(sigml.as_bytes());
-    let out = synthesize_with(&parsed.document, &rig, &Options::default());
-    assert!(out.failures.is_empty(), "{:?}", out.failures);
-    let w = [rig.sk.arms[0].wrist, rig.sk.arms[1].wrist];
-    out.clip
-        .frames(25.0)
-        .map(|f| {
-            let world = rig.sk.world(&f.pose.rotations);
-            [world.pos[w[0]], world.pos[w[1]]]
-        })
-        .collect()
+    common::wrists(&sigml)
 }
 
 #[test]

@@ -2,28 +2,9 @@
 //! out-of-phase sign (sigml.md §3.1), on the built-in test skeleton.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use glam::Vec3;
-use signcast_synth::{Options, Rig, synthesize_with};
+mod common;
 
-/// Wrist world positions (dominant, non-dominant) of every frame at 25 fps.
-fn wrists(sigml: &str) -> Vec<[Vec3; 2]> {
-    let rig = Rig::from_parts(
-        signcast_synth::testing::tiny_skeleton(),
-        &Default::default(),
-    )
-    .unwrap();
-    let parsed = signcast_sigml::parse(sigml.as_bytes());
-    let out = synthesize_with(&parsed.document, &rig, &Options::default());
-    assert!(out.failures.is_empty(), "{:?}", out.failures);
-    let w = [rig.sk.arms[0].wrist, rig.sk.arms[1].wrist];
-    out.clip
-        .frames(25.0)
-        .map(|f| {
-            let world = rig.sk.world(&f.pose.rotations);
-            [world.pos[w[0]], world.pos[w[1]]]
-        })
-        .collect()
-}
+use common::wrists;
 
 #[test]
 fn passive_hand_holds_while_the_dominant_hand_moves() {
