@@ -10,7 +10,9 @@
 //! `horiz_spacing` × half the shoulder width out, a little more in the outer layers.
 
 use glam::Vec3;
-use signcast_sigml::document::{BodyContact, BodyLocation, BodySite, HandLocation, HandSite, Side};
+use signcast_sigml::document::{
+    BodyContact, BodyLocation, BodySite, HandContact, HandLocation, HandSite, Side,
+};
 
 use crate::skeleton::{Hand, Skeleton, World};
 
@@ -120,6 +122,15 @@ pub fn central_gap(contact: Option<BodyContact>) -> f32 {
         Some(BodyContact::Close) => 0.035,
         Some(BodyContact::Armextended) => 0.17,
         _ => 0.08,
+    }
+}
+
+/// The gap between the nearest points of two hands side by side in a constellation without
+/// sites (touching, or a little apart when `close`).
+pub fn side_by_side_gap(contact: Option<HandContact>) -> f32 {
+    match contact {
+        Some(HandContact::Close) => 0.06,
+        _ => 0.0,
     }
 }
 

@@ -705,14 +705,15 @@ impl Planner<'_> {
                 };
                 // A bare constellation (neither sites nor a location) returns to how the sign
                 // began.
-                let rejoin = match location {
+                let bare = match location {
                     Some(Location::Constellation(c))
                         if c.sites.is_none() && c.location.is_none() =>
                     {
-                        self.rejoin.as_ref()
+                        Some(c)
                     }
                     _ => None,
                 };
+                let rejoin = bare.and(self.rejoin.as_ref());
                 // Where the posture change puts the wrist: the palm centre stays put unless a
                 // location says otherwise.
                 let meet = match (location, self.partner) {
@@ -788,15 +789,7 @@ impl Planner<'_> {
                     .filter(|_| !self.passive)
                     .map(|home| {
                         let home = home + Vec3::new(0.0, moved.y, moved.z);
-                        let gap = match location {
-                            Some(Location::Constellation(c))
-                                if c.contact
-                                    == Some(signcast_sigml::document::HandContact::Close) =>
-                            {
-                                0.06
-                            }
-                            _ => 0.0,
-                        };
+                        let gap = location::side_by_side_gap(bare.and_then(|c| c.contact));
                         (home, gap)
                     });
                 let meet = match side_by_side {
@@ -815,13 +808,7 @@ impl Planner<'_> {
                     Some(target) => {
                         let mut w = self.wrist_for(&target, rot, &fingers, &cfg);
                         if let Some((home, gap)) = side_by_side {
-                            let toward = if self.hand == Hand::Dominant {
-                                1.0
-                            } else {
-                                -1.0
-                            };
-                            let reach = self.reach_along(rot, &fingers, Vec3::X * toward);
-                            w.x = home.x - toward * (gap * 0.5 + reach);
+                            w.x = self.beside_middle_x(home.x, gap * 0.5, rot, &fingers);
                         } else if let Some(Location::BodyArm(b)) = location
                             && self.both
                             && b.side.is_none()
@@ -829,13 +816,12 @@ impl Planner<'_> {
                         {
                             // Both hands at a central site in front of the body: either side
                             // of the middle, as for a sign's first location.
-                            let toward = if self.hand == Hand::Dominant {
-                                1.0
-                            } else {
-                                -1.0
-                            };
-                            let reach = self.reach_along(rot, &fingers, Vec3::X * toward);
-                            w.x = -toward * (location::central_gap(b.contact) + reach);
+                            w.x = self.beside_middle_x(
+                                0.0,
+                                location::central_gap(b.contact),
+                                rot,
+                                &fingers,
+                            );
                         }
                         w
                     }
@@ -1200,6 +1186,18 @@ impl Planner<'_> {
             .filter_map(|&(j, off)| self.sk.point_in_frame(&local, arm.wrist, j, off))
             .map(|p| (rot * p).dot(dir))
             .fold(0.0_f32, f32::max)
+    }
+
+    /// The wrist's x that stands this hand on its own side of `middle` (the dominant hand to
+    /// the avatar's right) with its nearest point `half_gap` from it: one of a pair of hands
+    /// side by side.
+    pub fn beside_middle_x(&self, middle: f32, half_gap: f32, rot: Quat, fingers: &[Quat]) -> f32 {
+        let toward = if self.hand == Hand::Dominant {
+            1.0
+        } else {
+            -1.0
+        };
+        middle - toward * (half_gap + self.reach_along(rot, fingers, Vec3::X * toward))
     }
 
     fn palm_world(&self, pose: &HandPose) -> Vec3 {

@@ -220,9 +220,8 @@ fn plan_manual(
                 } else {
                     location::central_gap(b.contact)
                 };
-                for (h, p, toward) in [(0usize, &pd, 1.0_f32), (1, &pn, -1.0)] {
-                    let reach = p.reach_along(init[h].rot, &init[h].fingers, Vec3::X * toward);
-                    init[h].wrist.x = -toward * (gap + reach);
+                for (h, p) in [(0usize, &pd), (1, &pn)] {
+                    init[h].wrist.x = p.beside_middle_x(0.0, gap, init[h].rot, &init[h].fingers);
                 }
             }
         }
@@ -354,11 +353,8 @@ fn plan_manual(
                     // Only the relation is given: each hand's point (`pair_point`) at the
                     // location's height and depth, the hands side by side, meeting in the middle (measured: the
                     // dominant hand's furthest point to the left just reaches the middle).
-                    let gap = match c.contact {
-                        Some(HandContact::Close) => 0.06,
-                        _ => 0.0,
-                    };
-                    for (h, p, toward) in [(0usize, &pd, 1.0_f32), (1, &pn, -1.0)] {
+                    let gap = location::side_by_side_gap(c.contact);
+                    for (h, p) in [(0usize, &pd), (1, &pn)] {
                         let mut pose = pose_at(
                             p,
                             &Target {
@@ -367,8 +363,7 @@ fn plan_manual(
                             },
                             h,
                         );
-                        let reach = p.reach_along(rot[h], &fingers[h], Vec3::X * toward);
-                        pose.wrist.x = centre.x - toward * (gap * 0.5 + reach);
+                        pose.wrist.x = p.beside_middle_x(centre.x, gap * 0.5, rot[h], &fingers[h]);
                         init[h] = pose;
                     }
                 }
