@@ -489,6 +489,16 @@ impl Planner<'_> {
     }
 
     /// Plan `m` from the state at time `*t`, appending items and advancing `*t` and the state.
+    /// `m` planned from `t0` on a copy of `st`: the caller keeps what it wants of the copy's
+    /// end state (the parts of a parallel motion, the inner motion of a target).
+    fn plan_on_copy(&self, m: &Motion, st: &State, t0: f32) -> (State, Vec<Item>) {
+        let mut sub = st.clone();
+        let mut t = t0;
+        let mut items = Vec::new();
+        self.plan(m, &mut sub, &mut t, &mut items);
+        (sub, items)
+    }
+
     pub fn plan(&self, m: &Motion, st: &mut State, t: &mut f32, out: &mut Vec<Item>) {
         let dur = self.duration(m);
         let t0 = *t;
@@ -567,14 +577,7 @@ impl Planner<'_> {
                 let mut parts = Vec::new();
                 let mut cfg = st.cfg.clone();
                 for c in ms {
-                    let mut sub = State {
-                        pose: start.clone(),
-                        cfg: st.cfg.clone(),
-                        place: st.place,
-                    };
-                    let mut tt = t0;
-                    let mut items = Vec::new();
-                    inner.plan(c, &mut sub, &mut tt, &mut items);
+                    let (sub, items) = inner.plan_on_copy(c, st, t0);
                     if sub.cfg != st.cfg {
                         cfg = sub.cfg.clone();
                     }
@@ -659,14 +662,7 @@ impl Planner<'_> {
                 // Inner motion first, from the current pose: a posture change inside it (a
                 // nested target, as in `boat`) is what this target's own configuration
                 // builds on.
-                let mut sub = State {
-                    pose: start.clone(),
-                    cfg: st.cfg.clone(),
-                    place: st.place,
-                };
-                let mut tt = t0;
-                let mut inner = Vec::new();
-                self.plan(motion, &mut sub, &mut tt, &mut inner);
+                let (sub, inner) = self.plan_on_copy(motion, st, t0);
                 let inner_end = sub.pose.clone();
                 let inner_changed = sub.cfg != st.cfg;
                 let home = sub.place.or(self.home);

@@ -31,13 +31,7 @@ fn nondominant_at_chest(dominant: &str, first: &str, second: &str) -> (Vec3, Vec
         </handconstellation>
         </sign_manual></hamgestural_sign></sigml>"#
     );
-    let out = common::synthesize(&rig, &sigml);
-    let last = out.clip.frames(25.0).last().unwrap();
-    let world = rig.sk.world(&last.pose.rotations);
-    (
-        rig.sk.site_world(&world, "H-LP").unwrap(),
-        rig.sk.site_world(&world, "H-L2-TIP").unwrap(),
-    )
+    common::last_frame_sites(&rig, &sigml, ["H-LP", "H-L2-TIP"])
 }
 
 const TIP: &str = r#"<location_hand location="tip" digits="2"/>"#;
@@ -82,13 +76,7 @@ fn pair_at(handshape: &str, location: &str) -> (Vec3, Vec3) {
         </handconstellation>
         </sign_manual></hamgestural_sign></sigml>"#
     );
-    let out = common::synthesize(&rig, &sigml);
-    let last = out.clip.frames(25.0).last().unwrap();
-    let world = rig.sk.world(&last.pose.rotations);
-    (
-        rig.sk.site_world(&world, "H-RP").unwrap(),
-        rig.sk.site_world(&world, "H-R2-TIP").unwrap(),
-    )
+    common::last_frame_sites(&rig, &sigml, ["H-RP", "H-R2-TIP"])
 }
 
 #[test]

@@ -36,3 +36,12 @@ pub fn wrists(sigml: &str) -> Vec<[Vec3; 2]> {
         })
         .collect()
 }
+
+/// World positions of two sites in the last frame of `sigml` synthesised on `rig`.
+pub fn last_frame_sites(rig: &Rig, sigml: &str, sites: [&str; 2]) -> (Vec3, Vec3) {
+    let out = synthesize(rig, sigml);
+    let last = out.clip.frames(25.0).last().unwrap();
+    let world = rig.sk.world(&last.pose.rotations);
+    let at = |name: &str| rig.sk.site_world(&world, name).unwrap();
+    (at(sites[0]), at(sites[1]))
+}
