@@ -5,32 +5,48 @@ use glam::{Quat, Vec3};
 use crate::ClipError;
 
 /// How a value moves between two keys.
-pub trait Interpolate: Copy {
+pub trait Interpolate: Copy + PartialEq {
     /// The value a fraction `s` (0..=1) of the way from `a` to `b`.
-    fn interpolate(a: Self, b: Self, s: f32) -> Self;
+    fn interpolate(a: Self, b: Self, s: f32) -> Self {
+        Self::blend(a, Self::align(a, b), s)
+    }
+
+    /// `b` made ready for [`Interpolate::blend`] from `a` (a quaternion on `a`'s side of the
+    /// sphere): done once per segment when sampling forward.
+    fn align(_a: Self, b: Self) -> Self {
+        b
+    }
+
+    /// [`Interpolate::interpolate`] from `a` to an `aligned` end.
+    fn blend(a: Self, aligned: Self, s: f32) -> Self;
 }
 
 impl Interpolate for f32 {
     #[inline]
-    fn interpolate(a: Self, b: Self, s: f32) -> Self {
+    fn blend(a: Self, b: Self, s: f32) -> Self {
         a + (b - a) * s
     }
 }
 
 impl Interpolate for Vec3 {
     #[inline]
-    fn interpolate(a: Self, b: Self, s: f32) -> Self {
+    fn blend(a: Self, b: Self, s: f32) -> Self {
         a.lerp(b, s)
     }
 }
 
+/// Normalised linear interpolation on the short arc: keys are dense enough that nlerp's speed
+/// error is far below what a viewer sees, and it costs a fraction of slerp.
 impl Interpolate for Quat {
-    /// Normalised linear interpolation on the short arc: keys are dense enough that nlerp's
-    /// speed error is far below what a viewer sees, and it costs a fraction of slerp.
     #[inline]
-    fn interpolate(a: Self, b: Self, s: f32) -> Self {
-        let b = if a.dot(b) < 0.0 { -b } else { b };
-        a.lerp(b, s).normalize()
+    fn align(a: Self, b: Self) -> Self {
+        if a.dot(b) < 0.0 { -b } else { b }
+    }
+
+    /// One normalisation (glam's `Quat::lerp` normalises and checks the arc again).
+    #[inline]
+    fn blend(a: Self, b: Self, s: f32) -> Self {
+        (a + (b - a) * s).normalize()
     }
 }
 
@@ -135,14 +151,108 @@ impl<T: Interpolate> Curve<T> {
         if next >= self.times.len() {
             return self.values[self.values.len() - 1];
         }
+        let (a, b) = (self.values[next - 1], self.values[next]);
+        if a == b {
+            // A held segment is its key exactly (nlerp of equal keys differs by rounding),
+            // which is what lets forward sampling skip it.
+            return a;
+        }
         let (t0, t1) = (self.times[next - 1], self.times[next]);
+        if t == t0 {
+            // On a key: the key itself (frames sampled at the key rate read keys back).
+            return a;
+        }
         let s = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
-        T::interpolate(self.values[next - 1], self.values[next], s)
+        T::interpolate(a, b, s)
     }
 
     /// Time of the last key.
     pub fn end(&self) -> f32 {
         self.times.last().copied().unwrap_or(0.0)
+    }
+}
+
+/// Forward sampling of one curve with its current segment at hand: the keys around the time,
+/// the end already on the start's side (quaternions) and whether the segment holds still.
+/// Clips hold most bones still most of the time, so stepping a frame forward mostly costs a
+/// comparison.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Playhead<T> {
+    /// Index of the first key after the current time.
+    next: usize,
+    /// The segment's key times (−∞ before the first key, +∞ after the last).
+    start: f32,
+    until: f32,
+    a: T,
+    b: T,
+    held: bool,
+}
+
+impl<T: Interpolate> Playhead<T> {
+    /// A playhead at `t` and the value there ([`Curve::sample`]'s).
+    pub(crate) fn new(curve: &Curve<T>, t: f32) -> (Self, T) {
+        let mut head = Self {
+            next: curve.times.partition_point(|&k| k <= t),
+            start: 0.0,
+            until: 0.0,
+            a: curve.values[0],
+            b: curve.values[0],
+            held: true,
+        };
+        head.load(curve);
+        let v = head.value(t);
+        (head, v)
+    }
+
+    fn load(&mut self, curve: &Curve<T>) {
+        let (times, values) = (&curve.times, &curve.values);
+        let n = times.len();
+        if self.next == 0 || n <= 1 {
+            self.start = f32::NEG_INFINITY;
+            self.until = times.first().copied().unwrap_or(f32::INFINITY);
+            if n <= 1 {
+                self.until = f32::INFINITY;
+            }
+            self.a = values[0];
+            self.held = true;
+        } else if self.next >= n {
+            self.start = times[n - 1];
+            self.until = f32::INFINITY;
+            self.a = values[values.len() - 1];
+            self.held = true;
+        } else {
+            let (a, b) = (values[self.next - 1], values[self.next]);
+            self.start = times[self.next - 1];
+            self.until = times[self.next];
+            self.a = a;
+            self.b = T::align(a, b);
+            // A held segment is its key exactly (as in `Curve::between`).
+            self.held = a == b;
+        }
+    }
+
+    fn value(&self, t: f32) -> T {
+        if self.held || t == self.start {
+            return self.a;
+        }
+        let s = ((t - self.start) / (self.until - self.start)).clamp(0.0, 1.0);
+        T::blend(self.a, self.b, s)
+    }
+
+    /// The value at `t` (not before the previous time), or `None` when it is the previous
+    /// call's: `t` still inside the same held segment.
+    #[inline]
+    pub(crate) fn step(&mut self, curve: &Curve<T>, t: f32) -> Option<T> {
+        if t >= self.until {
+            let times = &curve.times;
+            while self.next < times.len() && times[self.next] <= t {
+                self.next += 1;
+            }
+            self.load(curve);
+        } else if self.held {
+            return None;
+        }
+        Some(self.value(t))
     }
 }
 
@@ -170,6 +280,50 @@ mod tests {
             assert_eq!(c.sample_from(t, &mut cursor), c.sample(t), "t={t}");
         }
         assert_eq!(c.sample_from(0.05, &mut cursor), c.sample(0.05));
+    }
+
+    #[test]
+    fn playhead_skips_only_values_that_cannot_have_changed() {
+        // Held before 1, rising 1..2, held 2..3 (equal keys), falling 3..4, held after.
+        let c = Curve::new(vec![1.0, 2.0, 3.0, 4.0], vec![0.0_f32, 1.0, 1.0, 0.5]).unwrap();
+        let (mut head, mut last) = Playhead::new(&c, 0.0);
+        assert_eq!(last, c.sample(0.0));
+        let mut skipped = Vec::new();
+        for i in 1..=50 {
+            let t = i as f32 * 0.1;
+            match head.step(&c, t) {
+                Some(v) => last = v,
+                None => skipped.push(i),
+            }
+            assert_eq!(last, c.sample(t), "t={t}");
+        }
+        // Skipped: before the first key, inside the held segment, after the last key; never
+        // on the ramps.
+        assert!(skipped.contains(&5) && skipped.contains(&25) && skipped.contains(&45));
+        assert!(
+            !skipped
+                .iter()
+                .any(|&i| (11..20).contains(&i) || (31..40).contains(&i))
+        );
+        // Quaternions: the same values as random access, through a hemisphere flip.
+        let q = Curve::new(
+            vec![0.0, 1.0, 2.0],
+            vec![
+                Quat::from_rotation_z(0.1),
+                -Quat::from_rotation_z(0.5),
+                Quat::from_rotation_x(0.4),
+            ],
+        )
+        .unwrap();
+        let (mut head, first) = Playhead::new(&q, 0.0);
+        assert_eq!(first, q.sample(0.0));
+        for i in 1..=24 {
+            let t = i as f32 * 0.08;
+            let v = head.step(&q, t).expect("a moving curve changes every step");
+            assert_eq!(v, q.sample(t), "t={t}");
+        }
+        assert_eq!(head.step(&q, 2.0), Some(q.sample(2.0)), "the last key");
+        assert_eq!(head.step(&q, 2.5), None, "held after the last key");
     }
 
     #[test]

@@ -27,6 +27,7 @@
 pub mod cas;
 mod curve;
 
+use curve::Playhead;
 pub use curve::{Curve, Interpolate};
 use glam::{Quat, Vec3};
 
@@ -165,11 +166,10 @@ pub struct Frames<'a> {
     fps: f32,
     next: usize,
     count: usize,
-    bone_cursors: Vec<usize>,
-    morph_cursors: Vec<usize>,
-    /// Tracks with more than one key: after the first frame only these are sampled again.
-    keyed_bones: Vec<usize>,
-    keyed_morphs: Vec<usize>,
+    /// Playheads of the tracks with more than one key (track index, playhead), set at a frame
+    /// sampled whole: after it only these tracks are sampled again.
+    bone_heads: Vec<(usize, Playhead<Quat>)>,
+    morph_heads: Vec<(usize, Playhead<f32>)>,
 }
 
 impl<'a> Frames<'a> {
@@ -184,21 +184,15 @@ impl<'a> Frames<'a> {
             fps,
             next: 0,
             count: clip.frame_count(fps),
-            bone_cursors: vec![0; clip.bones.len()],
-            morph_cursors: vec![0; clip.morphs.len()],
-            keyed_bones: (0..clip.bones.len())
-                .filter(|&i| !clip.bones[i].rotation.is_constant())
-                .collect(),
-            keyed_morphs: (0..clip.morphs.len())
-                .filter(|&i| !clip.morphs[i].weight.is_constant())
-                .collect(),
+            bone_heads: Vec::new(),
+            morph_heads: Vec::new(),
         }
     }
 
     /// Sample the next frame into `pose`, reusing its buffers; returns the frame's index and
     /// time, or `None` at the end. The allocation-free form of `next()`. Pass the same pose
-    /// every call: after the first frame, tracks with a single key (constant) are not written
-    /// again.
+    /// every call: after the first frame, only tracks whose value may have changed (not constant,
+    /// not held between equal keys) are written again.
     pub fn next_into(&mut self, pose: &mut Pose) -> Option<(usize, f32)> {
         if self.next >= self.count {
             return None;
@@ -213,29 +207,47 @@ impl<'a> Frames<'a> {
             || pose.morph_weights.len() != morphs.len();
         if whole {
             pose.rotations.clear();
-            pose.rotations.extend(
-                bones
-                    .iter()
-                    .zip(self.bone_cursors.iter_mut())
-                    .map(|(b, c)| b.rotation.sample_from(t, c)),
-            );
-            pose.morph_weights.clear();
-            pose.morph_weights.extend(
-                morphs
-                    .iter()
-                    .zip(self.morph_cursors.iter_mut())
-                    .map(|(m, c)| m.weight.sample_from(t, c)),
-            );
-        } else {
-            for &i in &self.keyed_bones {
-                pose.rotations[i] = bones[i].rotation.sample_from(t, &mut self.bone_cursors[i]);
+            self.bone_heads.clear();
+            for (i, b) in bones.iter().enumerate() {
+                pose.rotations
+                    .push(start(&b.rotation, t, i, &mut self.bone_heads));
             }
-            for &i in &self.keyed_morphs {
-                pose.morph_weights[i] = morphs[i].weight.sample_from(t, &mut self.morph_cursors[i]);
+            pose.morph_weights.clear();
+            self.morph_heads.clear();
+            for (i, m) in morphs.iter().enumerate() {
+                pose.morph_weights
+                    .push(start(&m.weight, t, i, &mut self.morph_heads));
+            }
+        } else {
+            // `pose` holds the previous frame: only values that may have changed are sampled.
+            for (i, head) in &mut self.bone_heads {
+                if let Some(q) = head.step(&bones[*i].rotation, t) {
+                    pose.rotations[*i] = q;
+                }
+            }
+            for (i, head) in &mut self.morph_heads {
+                if let Some(w) = head.step(&morphs[*i].weight, t) {
+                    pose.morph_weights[*i] = w;
+                }
             }
         }
         Some((index, t))
     }
+}
+
+/// The value of track `i` at `t`, with a playhead kept in `heads` unless the track is constant.
+fn start<T: Interpolate>(
+    curve: &Curve<T>,
+    t: f32,
+    i: usize,
+    heads: &mut Vec<(usize, Playhead<T>)>,
+) -> T {
+    if curve.is_constant() {
+        return curve.sample(t);
+    }
+    let (head, v) = Playhead::new(curve, t);
+    heads.push((i, head));
+    v
 }
 
 impl Iterator for Frames<'_> {

@@ -97,13 +97,10 @@ pub fn blend_into(a: &[Quat], b: &[Quat], s: f32, out: &mut Vec<Quat>) {
     }
 }
 
-/// `x.lerp(if x.dot(y) < 0.0 { -y } else { y }, s).normalize()`, bit for bit, with the dot
-/// product made once: glam's `lerp` takes the dot product again and flips its end when that
-/// one's sign bit is set, then normalises `x * (1 - s) + end * s`.
+/// Normalised linear interpolation on the short arc, normalised once (glam's `lerp` takes the
+/// dot product again and normalises too).
 #[inline]
 fn nlerp_short(x: Quat, y: Quat, s: f32) -> Quat {
-    let d = x.dot(y);
-    let (y, d) = if d < 0.0 { (-y, -d) } else { (y, d) };
-    let end = if d.is_sign_negative() { -y } else { y };
-    (x * (1.0 - s) + end * s).normalize().normalize()
+    let y = if x.dot(y) < 0.0 { -y } else { y };
+    (x + (y - x) * s).normalize()
 }

@@ -1,6 +1,5 @@
-//! Keying: the hands' timelines sampled through arm IK into the clip's bone curves, with keys
-//! dropped where their neighbours interpolate them closely, and the clip slowed down where a
-//! wrist would move faster than a signer's can.
+//! Keying: the hands' timelines sampled through arm IK into the clip's bone curves, one key
+//! per frame, and the clip slowed down where a wrist would move faster than a signer's can.
 //!
 //! The speed limit: the rule is no wrist step above 15 cm between frames at 25 fps
 //! (3.75 m/s). Animgen breaks it on about 6 % of the corpus — parallel parts whose moves add
@@ -67,7 +66,7 @@ pub fn build_clip(rig: &Rig, tl: &Timeline, key_rate: f32) -> Clip {
     let bones = (0..n)
         .map(|j| {
             let rotation = match slot[j] {
-                Some(k) => compress(
+                Some(k) => every_key(
                     &times,
                     keys.get(k * nt..(k + 1) * nt).unwrap_or(&[]),
                     sk.bind[j],
@@ -241,6 +240,24 @@ impl Warp {
     }
 }
 
+/// A curve through every key, constant when nothing moves. Keys are made at the clip's frame
+/// rate, so sampling at that rate reads them back exactly. Dropping the keys that neighbours
+/// interpolate ([`compress`]) tested every key of every moving bone to drop 62 % of them on
+/// the corpus, and cost more than it saved; sampling skips held stretches either way.
+fn every_key(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Quat> {
+    let Some(&first) = vals.first() else {
+        return Curve::constant(fallback);
+    };
+    if vals
+        .iter()
+        .all(|&q| q == first || same_rotation(q, first, 1e-12))
+    {
+        return Curve::constant(first);
+    }
+    let n = vals.len().min(times.len());
+    Curve::new(times[..n].to_vec(), vals[..n].to_vec()).unwrap_or_else(|_| Curve::constant(first))
+}
+
 /// A curve through the keys, constant when nothing moves, with keys dropped where their
 /// neighbours interpolate them closely (sampling stays cheap).
 pub(crate) fn compress(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Quat> {
@@ -260,8 +277,14 @@ pub(crate) fn compress(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Qu
     kt.push(times[0]);
     kv.push(first);
     let (mut t0, mut q0) = (times[0], first);
+    // With `q0` unit, a key equal to it between two equal ones is dropped by the tests below
+    // (`s` is inside (0, 1) for increasing times): held stretches skip the arithmetic.
+    let mut q0_unit = unit_enough(q0);
     for i in 1..n {
         if i + 1 < n {
+            if q0_unit && vals[i] == q0 && vals[i + 1] == q0 {
+                continue;
+            }
             let s = (times[i] - t0) / (times[i + 1] - t0);
             let next = vals[i + 1];
             if nearly_still(q0, vals[i], next, s) {
@@ -274,6 +297,7 @@ pub(crate) fn compress(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Qu
             }
         }
         (t0, q0) = (times[i], vals[i]);
+        q0_unit = unit_enough(q0);
         kt.push(t0);
         kv.push(q0);
     }
@@ -290,7 +314,12 @@ fn nearly_still(q0: Quat, cur: Quat, next: Quat, s: f32) -> bool {
     (0.0..=1.0).contains(&s)
         && (cur - q0).length_squared() < CHORD2
         && (next - q0).length_squared() < CHORD2
-        && (q0.length_squared() - 1.0).abs() < 1e-5
+        && unit_enough(q0)
+}
+
+/// The unit-length condition of [`nearly_still`].
+fn unit_enough(q: Quat) -> bool {
+    (q.length_squared() - 1.0).abs() < 1e-5
 }
 
 /// Whether unit quaternions `a` and `b` are the same rotation within a squared chord of

@@ -142,9 +142,13 @@ impl Item {
                     eval_items_in(part, t, Some(start), &mut p, pool);
                     out.wrist += p.wrist - start.wrist;
                     out.rot = (p.rot * inv) * out.rot;
-                    for ((f, pf), sf) in out.fingers.iter_mut().zip(&p.fingers).zip(&start.fingers)
-                    {
-                        *f = (*pf * sf.inverse()) * *f;
+                    // A part that leaves the handshape as it started changes no finger.
+                    if p.fingers != start.fingers {
+                        for ((f, pf), sf) in
+                            out.fingers.iter_mut().zip(&p.fingers).zip(&start.fingers)
+                        {
+                            *f = (*pf * sf.inverse()) * *f;
+                        }
                     }
                 }
                 pool.push(p);
@@ -237,7 +241,14 @@ impl Stroke {
         let s = self.profile.at(u);
         let mut wrist = self.from.wrist.lerp(self.to.wrist, s);
         let mut rot = nlerp(self.from.rot, self.to.rot, s);
-        blend_into(&self.from.fingers, &self.to.fingers, s, &mut out.fingers);
+        if self.from.fingers == self.to.fingers {
+            // Most strokes keep their handshape: a copy, not one blend per finger joint per
+            // key (the blend of equal rotations differs from them by rounding only).
+            out.fingers.clear();
+            out.fingers.extend_from_slice(&self.from.fingers);
+        } else {
+            blend_into(&self.from.fingers, &self.to.fingers, s, &mut out.fingers);
+        }
         let fingers = &mut out.fingers;
         match &self.path {
             Path::Line => {}
