@@ -172,87 +172,88 @@ impl<T: Interpolate> Curve<T> {
     }
 }
 
-/// Forward sampling of one curve with its current segment at hand: the keys around the time,
-/// the end already on the start's side (quaternions) and whether the segment holds still.
-/// Clips hold most bones still most of the time, so stepping a frame forward mostly costs a
-/// comparison.
+/// Forward sampling of one curve with its current segment at hand (the keys' times around the
+/// time and whether the segment holds still). Clips hold most bones still most of the time and
+/// key moving ones at the frame rate, so stepping a frame forward mostly costs a comparison
+/// or reads a key back.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Playhead<T> {
+pub(crate) struct Playhead<'a, T> {
+    times: &'a [f32],
+    values: &'a [T],
     /// Index of the first key after the current time.
     next: usize,
     /// The segment's key times (−∞ before the first key, +∞ after the last).
     start: f32,
     until: f32,
-    a: T,
-    b: T,
     held: bool,
 }
 
-impl<T: Interpolate> Playhead<T> {
+impl<'a, T: Interpolate> Playhead<'a, T> {
     /// A playhead at `t` and the value there ([`Curve::sample`]'s).
-    pub(crate) fn new(curve: &Curve<T>, t: f32) -> (Self, T) {
+    pub(crate) fn new(curve: &'a Curve<T>, t: f32) -> (Self, T) {
         let mut head = Self {
-            next: curve.times.partition_point(|&k| k <= t),
-            start: 0.0,
-            until: 0.0,
-            a: curve.values[0],
-            b: curve.values[0],
+            times: curve.times(),
+            values: &curve.values,
+            next: 0,
+            start: f32::NEG_INFINITY,
+            until: f32::NEG_INFINITY,
             held: true,
         };
-        head.load(curve);
-        let v = head.value(t);
+        let v = head.enter(t);
         (head, v)
-    }
-
-    fn load(&mut self, curve: &Curve<T>) {
-        let (times, values) = (&curve.times, &curve.values);
-        let n = times.len();
-        if self.next == 0 || n <= 1 {
-            self.start = f32::NEG_INFINITY;
-            self.until = times.first().copied().unwrap_or(f32::INFINITY);
-            if n <= 1 {
-                self.until = f32::INFINITY;
-            }
-            self.a = values[0];
-            self.held = true;
-        } else if self.next >= n {
-            self.start = times[n - 1];
-            self.until = f32::INFINITY;
-            self.a = values[values.len() - 1];
-            self.held = true;
-        } else {
-            let (a, b) = (values[self.next - 1], values[self.next]);
-            self.start = times[self.next - 1];
-            self.until = times[self.next];
-            self.a = a;
-            self.b = T::align(a, b);
-            // A held segment is its key exactly (as in `Curve::between`).
-            self.held = a == b;
-        }
-    }
-
-    fn value(&self, t: f32) -> T {
-        if self.held || t == self.start {
-            return self.a;
-        }
-        let s = ((t - self.start) / (self.until - self.start)).clamp(0.0, 1.0);
-        T::blend(self.a, self.b, s)
     }
 
     /// The value at `t` (not before the previous time), or `None` when it is the previous
     /// call's: `t` still inside the same held segment.
     #[inline]
-    pub(crate) fn step(&mut self, curve: &Curve<T>, t: f32) -> Option<T> {
-        if t >= self.until {
-            let times = &curve.times;
-            while self.next < times.len() && times[self.next] <= t {
-                self.next += 1;
+    pub(crate) fn step(&mut self, t: f32) -> Option<T> {
+        if t < self.until {
+            if self.held {
+                return None;
             }
-            self.load(curve);
-        } else if self.held {
-            return None;
+            return Some(self.between(t));
         }
-        Some(self.value(t))
+        Some(self.enter(t))
+    }
+
+    /// Moves to the segment holding `t` and gives the value there.
+    fn enter(&mut self, t: f32) -> T {
+        let (times, values) = (self.times, self.values);
+        let n = times.len().min(values.len());
+        while self.next < n && times[self.next] <= t {
+            self.next += 1;
+        }
+        if self.next == 0 || n <= 1 {
+            self.start = f32::NEG_INFINITY;
+            self.until = if n <= 1 { f32::INFINITY } else { times[0] };
+            self.held = true;
+            return values[0];
+        }
+        if self.next >= n {
+            self.start = times[n - 1];
+            self.until = f32::INFINITY;
+            self.held = true;
+            return values[n - 1];
+        }
+        self.start = times[self.next - 1];
+        self.until = times[self.next];
+        let (a, b) = (values[self.next - 1], values[self.next]);
+        // A held segment is its key exactly (as in `Curve::between`).
+        self.held = a == b;
+        if self.held || t == self.start {
+            return a;
+        }
+        let s = ((t - self.start) / (self.until - self.start)).clamp(0.0, 1.0);
+        T::interpolate(a, b, s)
+    }
+
+    fn between(&self, t: f32) -> T {
+        let (a, b) = (self.values[self.next - 1], self.values[self.next]);
+        if t == self.start {
+            return a;
+        }
+        let s = ((t - self.start) / (self.until - self.start)).clamp(0.0, 1.0);
+        T::interpolate(a, b, s)
     }
 }
 
@@ -291,7 +292,7 @@ mod tests {
         let mut skipped = Vec::new();
         for i in 1..=50 {
             let t = i as f32 * 0.1;
-            match head.step(&c, t) {
+            match head.step(t) {
                 Some(v) => last = v,
                 None => skipped.push(i),
             }
@@ -319,11 +320,11 @@ mod tests {
         assert_eq!(first, q.sample(0.0));
         for i in 1..=24 {
             let t = i as f32 * 0.08;
-            let v = head.step(&q, t).expect("a moving curve changes every step");
+            let v = head.step(t).expect("a moving curve changes every step");
             assert_eq!(v, q.sample(t), "t={t}");
         }
-        assert_eq!(head.step(&q, 2.0), Some(q.sample(2.0)), "the last key");
-        assert_eq!(head.step(&q, 2.5), None, "held after the last key");
+        assert_eq!(head.step(2.0), Some(q.sample(2.0)), "the last key");
+        assert_eq!(head.step(2.5), None, "held after the last key");
     }
 
     #[test]

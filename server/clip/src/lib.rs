@@ -168,8 +168,8 @@ pub struct Frames<'a> {
     count: usize,
     /// Playheads of the tracks with more than one key (track index, playhead), set at a frame
     /// sampled whole: after it only these tracks are sampled again.
-    bone_heads: Vec<(usize, Playhead<Quat>)>,
-    morph_heads: Vec<(usize, Playhead<f32>)>,
+    bone_heads: Vec<(usize, Playhead<'a, Quat>)>,
+    morph_heads: Vec<(usize, Playhead<'a, f32>)>,
 }
 
 impl<'a> Frames<'a> {
@@ -200,8 +200,8 @@ impl<'a> Frames<'a> {
         let index = self.next;
         self.next += 1;
         let t = index as f32 / self.fps;
-        let bones = &self.clip.bones;
-        let morphs = &self.clip.morphs;
+        let clip: &'a Clip = self.clip;
+        let (bones, morphs) = (&clip.bones, &clip.morphs);
         let whole = index == 0
             || pose.rotations.len() != bones.len()
             || pose.morph_weights.len() != morphs.len();
@@ -221,12 +221,12 @@ impl<'a> Frames<'a> {
         } else {
             // `pose` holds the previous frame: only values that may have changed are sampled.
             for (i, head) in &mut self.bone_heads {
-                if let Some(q) = head.step(&bones[*i].rotation, t) {
+                if let Some(q) = head.step(t) {
                     pose.rotations[*i] = q;
                 }
             }
             for (i, head) in &mut self.morph_heads {
-                if let Some(w) = head.step(&morphs[*i].weight, t) {
+                if let Some(w) = head.step(t) {
                     pose.morph_weights[*i] = w;
                 }
             }
@@ -236,11 +236,11 @@ impl<'a> Frames<'a> {
 }
 
 /// The value of track `i` at `t`, with a playhead kept in `heads` unless the track is constant.
-fn start<T: Interpolate>(
-    curve: &Curve<T>,
+fn start<'a, T: Interpolate>(
+    curve: &'a Curve<T>,
     t: f32,
     i: usize,
-    heads: &mut Vec<(usize, Playhead<T>)>,
+    heads: &mut Vec<(usize, Playhead<'a, T>)>,
 ) -> T {
     if curve.is_constant() {
         return curve.sample(t);
