@@ -240,10 +240,10 @@ impl Warp {
     }
 }
 
-/// A curve through every key, constant when nothing moves. Keys are made at the clip's frame
-/// rate, so sampling at that rate reads them back exactly. Dropping the keys that neighbours
-/// interpolate ([`compress`]) tested every key of every moving bone to drop 62 % of them on
-/// the corpus, and cost more than it saved; sampling skips held stretches either way.
+/// A curve through every key but the inside of held runs, constant when nothing moves. Keys
+/// are made at the clip's frame rate, so sampling at that rate reads them back exactly.
+/// Dropping the keys that neighbours interpolate ([`compress`]) tested every key of every
+/// moving bone to drop 62 % of them on the corpus, and cost more than it saved.
 fn every_key(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Quat> {
     let Some(&first) = vals.first() else {
         return Curve::constant(fallback);
@@ -255,7 +255,18 @@ fn every_key(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Quat> {
         return Curve::constant(first);
     }
     let n = vals.len().min(times.len());
-    Curve::new(times[..n].to_vec(), vals[..n].to_vec()).unwrap_or_else(|_| Curve::constant(first))
+    // Inside a run of equal keys the first and last hold the value exactly: the ones between
+    // are dropped (sampling then skips the run in one step).
+    let mut kt = Vec::with_capacity(n);
+    let mut kv = Vec::with_capacity(n);
+    for i in 0..n {
+        let q = vals[i];
+        if i == 0 || i + 1 == n || q != vals[i - 1] || q != vals[i + 1] {
+            kt.push(times[i]);
+            kv.push(q);
+        }
+    }
+    Curve::new(kt, kv).unwrap_or_else(|_| Curve::constant(first))
 }
 
 /// A curve through the keys, constant when nothing moves, with keys dropped where their
