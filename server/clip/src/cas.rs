@@ -60,10 +60,11 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
     let mut pose = Pose::default();
     let mut buf: Vec<u8> = Vec::with_capacity(64 * 1024);
     let names: Vec<&str> = clip.morphs.iter().map(|m| cut4(&m.morph)).collect();
-    // Each bone's element up to its rotation (`{"id4cc":"…","trans":[…],"rot":[`), and the
-    // whole element as last written with the rotation it was written for: most bones do not
+    // Each bone's element as last written (`{"id4cc":"…","trans":[…],"rot":[…]}`), the length
+    // of its part before the rotation, and the rotation it was written for: most bones do not
     // move in a frame, so their text is reused instead of formatted again.
-    let heads: Vec<Vec<u8>> = clip
+    // A bone's text is rewritten in place (its head kept), so a moving bone allocates nothing.
+    let mut written: Vec<(Option<[u32; 4]>, usize, Vec<u8>)> = clip
         .bones
         .iter()
         .map(|b| {
@@ -78,10 +79,9 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
                 push_fixed5(&mut h, v);
             }
             h.extend_from_slice(b"],\"rot\":[");
-            h
+            (None, h.len(), h)
         })
         .collect();
-    let mut written: Vec<Option<([u32; 4], Vec<u8>)>> = vec![None; clip.bones.len()];
 
     // Frame i belongs to the last sign that has started by its time; signs without frames
     // still appear, so sign indices stay those of the document.
@@ -144,32 +144,25 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
                 }
             }
             buf.extend_from_slice(b"],\"bones\":[");
-            for (i, ((q, head), last)) in pose
-                .rotations
-                .iter()
-                .zip(&heads)
-                .zip(&mut written)
-                .enumerate()
+            for (i, (q, (last, head_len, text))) in
+                pose.rotations.iter().zip(&mut written).enumerate()
             {
                 if i > 0 {
                     buf.push(b',');
                 }
                 let bits = [q.x, q.y, q.z, q.w].map(f32::to_bits);
-                match last {
-                    Some((b, text)) if *b == bits => buf.extend_from_slice(text),
-                    _ => {
-                        let mut text = head.clone();
-                        for (k, v) in [q.x, q.y, q.z, q.w].into_iter().enumerate() {
-                            if k > 0 {
-                                text.push(b',');
-                            }
-                            push_fixed5(&mut text, v);
+                if *last != Some(bits) {
+                    text.truncate(*head_len);
+                    for (k, v) in [q.x, q.y, q.z, q.w].into_iter().enumerate() {
+                        if k > 0 {
+                            text.push(b',');
                         }
-                        text.extend_from_slice(b"]}");
-                        buf.extend_from_slice(&text);
-                        *last = Some((bits, text));
+                        push_fixed5(text, v);
                     }
+                    text.extend_from_slice(b"]}");
+                    *last = Some(bits);
                 }
+                buf.extend_from_slice(text);
             }
             buf.extend_from_slice(b"]}");
             frame_index += 1;
@@ -208,29 +201,47 @@ fn round5(v: f32) -> i64 {
 }
 
 /// `v` rounded to 5 decimals, shortest form ("0.70733", "1.0", "-0.5"), without going through
-/// float formatting: the hot loop of CAS output.
+/// float formatting: the hot loop of CAS output. Made in a stack buffer, appended once.
 fn push_fixed5(out: &mut Vec<u8>, v: f32) {
     let n = round5(v);
-    if n < 0 {
-        out.push(b'-');
-    }
     let a = n.unsigned_abs();
-    push_u64(out, a / 100_000);
-    out.push(b'.');
-    let frac = a % 100_000;
-    if frac == 0 {
-        out.push(b'0');
-        return;
+    // Sign, up to 20 integer digits, the point, 5 decimals.
+    let mut b = [0u8; 27];
+    let mut len = 0;
+    if n < 0 {
+        b[0] = b'-';
+        len = 1;
     }
-    let digits = [
-        frac / 10_000,
-        frac / 1_000 % 10,
-        frac / 100 % 10,
-        frac / 10 % 10,
-        frac % 10,
-    ];
-    let len = digits.iter().rposition(|&d| d != 0).map_or(1, |i| i + 1);
-    out.extend(digits.iter().take(len).map(|&d| b'0' + d as u8));
+    let int = a / 100_000;
+    if int < 10 {
+        b[len] = b'0' + int as u8;
+        len += 1;
+    } else {
+        let digits = int.ilog10() as usize + 1;
+        let mut v = int;
+        for k in (0..digits).rev() {
+            b[len + k] = b'0' + (v % 10) as u8;
+            v /= 10;
+        }
+        len += digits;
+    }
+    b[len] = b'.';
+    len += 1;
+    let mut frac = a % 100_000;
+    if frac == 0 {
+        b[len] = b'0';
+        len += 1;
+    } else {
+        // Five decimals, trailing zeros dropped.
+        let mut scale = 10_000;
+        while frac > 0 {
+            b[len] = b'0' + (frac / scale) as u8;
+            len += 1;
+            frac %= scale;
+            scale /= 10;
+        }
+    }
+    out.extend_from_slice(&b[..len]);
 }
 
 /// An unsigned integer's decimal digits.
