@@ -19,8 +19,10 @@ pub fn ramp(u: f32) -> f32 {
         0.0
     };
     let x = u * 10.0;
-    let i = (x.floor() as usize).min(9);
+    // `x` is in 0..=10: truncation is its floor (without a call to `floorf`).
+    let i = (x as i32).clamp(0, 9);
     let f = x - i as f32;
+    let i = i as usize;
     match (RAMP.get(i), RAMP.get(i + 1)) {
         (Some(a), Some(b)) => a + (b - a) * f,
         _ => 1.0,
@@ -66,6 +68,21 @@ impl Envelope {
     /// Whether [`Envelope::at`] can be other than 0 at `t` (the same test it makes).
     pub fn active(&self, t: f32) -> bool {
         !(t < self.start || t > self.end())
+    }
+
+    /// Of sorted times at which the envelope is [`active`](Envelope::active), the range
+    /// where [`Envelope::at`] gives the held `amount` (the same tests it makes): after the
+    /// attack's times, before the release's.
+    pub fn held_range(&self, times: &[f32]) -> std::ops::Range<usize> {
+        let a1 = self.start + self.attack;
+        let r0 = self.release_start();
+        let from = if self.attack > 0.0 {
+            times.partition_point(|&t| t < a1)
+        } else {
+            0
+        };
+        let to = from + times[from..].partition_point(|&t| t <= r0);
+        from..to
     }
 
     /// The amount at time `t`: `start_amount` → `amount` over the attack, held, then down to
@@ -129,6 +146,22 @@ pub fn layout_sequence(
     ext
 }
 
+/// The [`Extent::attack`] that [`layout_sequence`] gives `items`, without laying them out.
+pub fn first_attack(items: &[MorphItem], tokens: &MorphTimes) -> f32 {
+    items.first().map_or(0.0, |item| item_attack(item, tokens))
+}
+
+/// The [`Extent::attack`] that [`layout_item`] gives `item`.
+fn item_attack(item: &MorphItem, tokens: &MorphTimes) -> f32 {
+    match item {
+        MorphItem::Morph(m) => phase_seconds(m.timing.attack, tokens),
+        MorphItem::Sequence(items) => first_attack(items, tokens),
+        MorphItem::Parallel(items) => items
+            .iter()
+            .fold(0.0, |a, it| f32::max(a, item_attack(it, tokens))),
+    }
+}
+
 /// Lays out one item at `start`.
 pub fn layout_item(
     item: &MorphItem,
@@ -166,16 +199,7 @@ pub fn layout_item(
 
 /// The envelope of one `<morph>` starting at `start`.
 pub fn envelope(m: &MorphSpec, start: f32, tokens: &MorphTimes, tail: bool) -> Envelope {
-    let secs = |p: signcast_avatar::nonmanuals::PhaseTime| {
-        let s = p.seconds(tokens);
-        // A literal time in an avatar file is not trusted beyond a minute: the clip is keyed
-        // over its whole length.
-        if s.is_finite() {
-            s.clamp(0.0, MAX_PHASE)
-        } else {
-            0.0
-        }
-    };
+    let secs = |p| phase_seconds(p, tokens);
     Envelope {
         name: m.name.clone(),
         amount: m.amount,
@@ -187,6 +211,17 @@ pub fn envelope(m: &MorphSpec, start: f32, tokens: &MorphTimes, tail: bool) -> E
         release: secs(m.timing.release),
         anchors: m.timing.effective_anchors(),
         tail,
+    }
+}
+
+/// A phase's length in seconds. A literal time in an avatar file is not trusted beyond a
+/// minute: the clip is keyed over its whole length.
+fn phase_seconds(p: signcast_avatar::nonmanuals::PhaseTime, tokens: &MorphTimes) -> f32 {
+    let s = p.seconds(tokens);
+    if s.is_finite() {
+        s.clamp(0.0, MAX_PHASE)
+    } else {
+        0.0
     }
 }
 
@@ -272,6 +307,26 @@ mod tests {
             let v = ramp(i as f32 / 50.0);
             assert!(v >= last);
             last = v;
+        }
+    }
+
+    #[test]
+    fn ramp_is_bit_for_bit_the_floor_form() {
+        fn floor_form(u: f32) -> f32 {
+            let u = if u.is_finite() {
+                u.clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let x = u * 10.0;
+            let i = (x.floor() as usize).min(9);
+            let f = x - i as f32;
+            RAMP[i] + (RAMP[i + 1] - RAMP[i]) * f
+        }
+        let special = [-0.0, 0.0, 1.0, 0.1, 0.3, 0.7, 0.9, 0.99999994, f32::NAN];
+        let steps = (-200..=1200).map(|k| k as f32 / 1000.0);
+        for u in special.into_iter().chain(steps) {
+            assert_eq!(ramp(u).to_bits(), floor_form(u).to_bits(), "u={u}");
         }
     }
 

@@ -231,7 +231,7 @@ fn apply_prepared(
     }
 
     // Lay out every sign's tiers relative to its start; lengthen signs that need it.
-    let mut signs: Vec<(Vec<Envelope>, f32)> = Vec::new();
+    let mut signs: Vec<(Vec<Envelope>, f32)> = Vec::with_capacity(performed.len());
     for (sign, span) in performed.iter().zip(&clip.signs) {
         let mut envs = Vec::new();
         let tiers = tier::tiers(&sign.nonmanual);
@@ -265,9 +265,8 @@ fn apply_prepared(
                 }
             }
             if !seq.is_empty() {
-                let mut probe = Vec::new();
-                let ext = envelope::layout_sequence(&seq, 0.0, &settings.tokens, true, &mut probe);
-                seqs.push((seq, ext.attack));
+                let attack = envelope::first_attack(&seq, &settings.tokens);
+                seqs.push((seq, attack));
             }
         }
         let start = tiers_start(posture_time(sign, settings), seqs.iter().map(|s| s.1));
@@ -283,11 +282,11 @@ fn apply_prepared(
     let mut shifts = Vec::with_capacity(signs.len());
     let mut shift = 0.0_f32;
     for ((_, len), span) in signs.iter().zip(clip.signs.iter_mut()) {
-        let old = span.clone();
-        span.start = old.start + shift;
-        let extra = (*len - (old.end - old.start)).max(0.0);
+        let (old_start, old_end) = (span.start, span.end);
+        span.start = old_start + shift;
+        let extra = (*len - (old_end - old_start)).max(0.0);
         shifts.push(pose::Hold {
-            old_end: old.end,
+            old_end,
             shift,
             extra,
         });
@@ -299,7 +298,7 @@ fn apply_prepared(
         clip.duration += shift;
     }
 
-    let mut placed: Vec<Vec<Envelope>> = Vec::new();
+    let mut placed: Vec<Vec<Envelope>> = Vec::with_capacity(signs.len());
     for ((mut envs, len), span) in signs.into_iter().zip(&clip.signs) {
         for e in &mut envs {
             e.start += span.start;
@@ -313,15 +312,25 @@ fn apply_prepared(
             envelope::continue_held(prev, next);
         }
     }
-    let all: Vec<Envelope> = placed.into_iter().flatten().collect();
+    let mut all: Vec<Envelope> = Vec::with_capacity(placed.iter().map(Vec::len).sum());
+    for envs in placed {
+        all.extend(envs);
+    }
 
-    let times = key_times(clip.duration, settings.key_rate, &all);
+    // Without envelopes every channel is 0 and no bone turns: the key times are not needed.
+    let times = if all.is_empty() {
+        Vec::new()
+    } else {
+        key_times(clip.duration, settings.key_rate, &all)
+    };
     clip.morphs = morph_tracks(&rig.cas_ids, &all, &times);
     if let Some(w) = rig.mesh_warning.as_ref().filter(|_| mesh_warning) {
         report.warnings.push(w.clone());
     }
     let pseudo: Vec<&Envelope> = all.iter().filter(|e| is_pseudomorph(&e.name)).collect();
-    pose::apply_pseudomorphs(clip, &pseudo, &times);
+    if !pseudo.is_empty() {
+        pose::apply_pseudomorphs(clip, &pseudo, &times);
+    }
     report
 }
 
@@ -354,7 +363,8 @@ pub fn tiers_start(posture_time: f32, first_attacks: impl Iterator<Item = f32>) 
 }
 
 /// Key times from 0 to `duration` at `rate` per second, plus every envelope's phase
-/// boundaries (so that peaks and the drop after an `endamount` are keyed exactly).
+/// boundaries (so that peaks and the drop after an `endamount` are keyed exactly). Sorted,
+/// finite and strictly increasing (neighbours at least 1e-4 apart).
 fn key_times(duration: f32, rate: f32, envs: &[Envelope]) -> Vec<f32> {
     let d = if duration.is_finite() {
         duration.max(0.0)
@@ -366,33 +376,95 @@ fn key_times(duration: f32, rate: f32, envs: &[Envelope]) -> Vec<f32> {
     } else {
         100.0
     };
-    // Bounded: a clip is minutes long at most, and the count grows with it only linearly.
-    let n = (d * rate).ceil() as usize;
-    let mut t: Vec<f32> = (0..=n).map(|i| (i as f32 / rate).min(d)).collect();
+    let keep = |x: &f32| x.is_finite() && *x >= 0.0 && *x <= d;
+    let mut extra: Vec<f32> = Vec::with_capacity(envs.len() * 6);
     for e in envs {
         let a1 = e.start + e.attack;
         let r0 = e.release_start();
         let r1 = e.end();
-        t.extend([e.start - 1e-3, e.start, a1, r0, r1, r1 + 1e-3]);
+        extra.extend([e.start - 1e-3, e.start, a1, r0, r1, r1 + 1e-3]);
     }
-    t.retain(|x| x.is_finite() && *x >= 0.0 && *x <= d);
-    t.sort_by(f32::total_cmp);
-    t.dedup_by(|a, b| (*a - *b).abs() < 1e-4);
+    extra.retain(keep);
+    extra.sort_by(f32::total_cmp);
+    // Bounded: a clip is minutes long at most, and the count grows with it only linearly.
+    let n = (d * rate).ceil() as usize;
+    // The grid is already sorted (and all of it kept): merging the sorted boundaries into it
+    // gives the sorted list that sorting everything would, and dedup runs on the fly.
+    let mut t: Vec<f32> = Vec::with_capacity(n + 1 + extra.len());
+    // The last key kept (NaN: none yet).
+    let mut last = f32::NAN;
+    let mut keep_apart = |x: f32, t: &mut Vec<f32>| {
+        if !within(x, last, 1e-4) {
+            t.push(x);
+            last = x;
+        }
+    };
+    let mut rest = extra.as_slice();
+    for i in 0..=n {
+        let g = (i as f32 / rate).min(d);
+        while let Some((&x, tail)) = rest.split_first()
+            && x.total_cmp(&g).is_lt()
+        {
+            keep_apart(x, &mut t);
+            rest = tail;
+        }
+        keep_apart(g, &mut t);
+    }
+    for &x in rest {
+        keep_apart(x, &mut t);
+    }
     t
+}
+
+/// Whether `a` is within `eps` of `b` (false for NaN).
+#[inline(always)]
+fn within(a: f32, b: f32, eps: f32) -> bool {
+    (a - b).abs() < eps
+}
+
+/// The first four characters of a morph name: its CAS channel (§3.2).
+fn cas_prefix(name: &str) -> &str {
+    let end = name.char_indices().nth(4).map_or(name.len(), |(i, _)| i);
+    &name[..end]
 }
 
 /// One weight track per CAS morph channel: the sum of every envelope of that channel.
 fn morph_tracks(ids: &[String], envs: &[Envelope], times: &[f32]) -> Vec<MorphTrack> {
+    // Each envelope's channel found once; the stable sort keeps a channel's envelopes in
+    // their order, the order of the sum.
+    let mut keyed: Vec<(usize, &Envelope)> = Vec::with_capacity(envs.len());
+    keyed.extend(
+        envs.iter()
+            .filter(|e| !is_pseudomorph(&e.name))
+            .filter_map(|e| {
+                let p = cas_prefix(&e.name);
+                ids.iter().position(|id| id == p).map(|k| (k, e))
+            }),
+    );
+    if keyed.is_empty() {
+        return ids
+            .iter()
+            .map(|id| MorphTrack {
+                morph: id.clone(),
+                weight: Curve::constant(0.0),
+            })
+            .collect();
+    }
+    keyed.sort_by_key(|&(k, _)| k);
+    let mut rest = keyed.as_slice();
+    let mut mine: Vec<&Envelope> = Vec::new();
     ids.iter()
-        .map(|id| {
-            let mine: Vec<&Envelope> = envs
-                .iter()
-                .filter(|e| !is_pseudomorph(&e.name) && e.name.chars().take(4).eq(id.chars()))
-                .collect();
-            let weight = if mine.is_empty() {
+        .enumerate()
+        .map(|(k, id)| {
+            let n = rest.iter().take_while(|(j, _)| *j == k).count();
+            let (group, tail) = rest.split_at(n);
+            rest = tail;
+            let weight = if group.is_empty() {
                 Curve::constant(0.0)
             } else {
-                compress_f32(times, &envelope_sums(&mine, times))
+                mine.clear();
+                mine.extend(group.iter().map(|&(_, e)| e));
+                compress_sums(times, &envelope_sums(&mine, times))
             };
             MorphTrack {
                 morph: id.clone(),
@@ -402,57 +474,441 @@ fn morph_tracks(ids: &[String], envs: &[Envelope], times: &[f32]) -> Vec<MorphTr
         .collect()
 }
 
+/// Sums of envelopes at sorted key times, stored only over the keys where some envelope is
+/// active (and one key either side): everywhere else the sum is `outside`.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Sums {
+    /// Index of the first stored key.
+    pub(crate) lo: usize,
+    pub(crate) vals: Vec<f32>,
+    pub(crate) outside: f32,
+}
+
+impl Sums {
+    /// The sum at key `i`.
+    #[inline]
+    pub(crate) fn get(&self, i: usize) -> f32 {
+        i.checked_sub(self.lo)
+            .and_then(|k| self.vals.get(k))
+            .copied()
+            .unwrap_or(self.outside)
+    }
+
+    /// One past the last stored key.
+    pub(crate) fn hi(&self) -> usize {
+        self.lo + self.vals.len()
+    }
+}
+
 /// At each of the (sorted) `times`, the sum of the envelopes' amounts, bit for bit what
 /// `envs.iter().map(|e| e.at(t)).sum()` gives, evaluating each envelope only over the times
 /// it is active (a clip is keyed at 100 per second; an envelope lasts a fraction of it).
-pub(crate) fn envelope_sums(envs: &[&Envelope], times: &[f32]) -> Vec<f32> {
+pub(crate) fn envelope_sums(envs: &[&Envelope], times: &[f32]) -> Sums {
     // The empty sum (−0.0 in current Rust): where an envelope is inactive the full sum adds
-    // its +0.0, which changes nothing but the sign of a zero.
+    // its +0.0, which changes nothing but the sign of a zero. So where some envelope is
+    // inactive a zero sum is +0.0, and where none is active the sum is +0.0 (or the empty
+    // sum when there are no envelopes at all).
     let empty: f32 = std::iter::empty::<f32>().sum();
-    let mut vals = vec![empty; times.len()];
-    let mut active = vec![0usize; times.len()];
-    for e in envs {
-        // `active` is false, then true, then false again along sorted times.
-        let lo = times.partition_point(|&t| t < e.start);
-        let hi = lo + times[lo..].partition_point(|&t| e.active(t));
-        for ((v, n), &t) in vals[lo..hi]
-            .iter_mut()
-            .zip(&mut active[lo..hi])
-            .zip(&times[lo..hi])
-        {
+    let outside = if envs.is_empty() { empty } else { 0.0 };
+    // `active` is false, then true, then false again along sorted times: one range each.
+    let ranges: Vec<(usize, usize)> = envs
+        .iter()
+        .map(|e| {
+            let lo = times.partition_point(|&t| t < e.start);
+            let hi = lo + times[lo..].partition_point(|&t| e.active(t));
+            (lo, hi)
+        })
+        .collect();
+    // Where some envelope is active: the union of the ranges, in order.
+    let mut parts: Vec<(usize, usize)> = ranges.iter().copied().filter(|(a, b)| a < b).collect();
+    parts.sort_unstable();
+    let mut union: Vec<(usize, usize)> = Vec::with_capacity(parts.len());
+    for (a, b) in parts {
+        match union.last_mut() {
+            Some(last) if a <= last.1 => last.1 = last.1.max(b),
+            _ => union.push((a, b)),
+        }
+    }
+    let (Some(&(lo, _)), Some(&(_, hi))) = (union.first(), union.last()) else {
+        return Sums {
+            lo: 0,
+            vals: Vec::new(),
+            outside,
+        };
+    };
+    // One more key either side, where the sum is `outside` too: the compression of a
+    // channel then finds a key's neighbours stored.
+    let (lo, hi) = (lo.saturating_sub(1), (hi + 1).min(times.len()));
+    // Keys where every envelope is active (where the sign of a zero sum stays).
+    let all_lo = ranges.iter().map(|r| r.0).max().unwrap_or(0);
+    let all_hi = ranges.iter().map(|r| r.1).min().unwrap_or(0);
+    let mut vals = vec![0.0_f32; hi - lo];
+    for &(a, b) in &union {
+        vals[a - lo..b - lo].fill(empty);
+    }
+    for (e, &(a, b)) in envs.iter().zip(&ranges) {
+        if a >= b {
+            continue;
+        }
+        // Over the sustain the amount is the envelope's own: no need to evaluate it.
+        let held = e.held_range(&times[a..b]);
+        let (vals, times) = (&mut vals[a - lo..b - lo], &times[a..b]);
+        for (v, &t) in vals.iter_mut().zip(times).take(held.start) {
             *v += e.at(t);
-            *n += 1;
+        }
+        for v in &mut vals[held.clone()] {
+            *v += e.amount;
+        }
+        for (v, &t) in vals.iter_mut().zip(times).skip(held.end) {
+            *v += e.at(t);
         }
     }
-    for (v, &n) in vals.iter_mut().zip(&active) {
-        if n < envs.len() && *v == 0.0 {
-            *v = 0.0;
+    for &(a, b) in &union {
+        // Where some envelope is inactive: the keys before and after those where all are.
+        let x = all_lo.clamp(a, b);
+        let y = all_hi.clamp(a, b).max(x);
+        for r in [a - lo..x - lo, y - lo..b - lo] {
+            for v in &mut vals[r] {
+                if *v == 0.0 {
+                    *v = 0.0;
+                }
+            }
         }
     }
-    vals
+    Sums { lo, vals, outside }
 }
 
-/// A curve through the keys with those that their neighbours interpolate dropped.
-fn compress_f32(times: &[f32], vals: &[f32]) -> Curve<f32> {
-    let (Some(&t0), Some(&v0)) = (times.first(), vals.first()) else {
+/// Keeps key `(ti, vi)` unless the line from the last kept key to the next key `(tn, vn)`
+/// passes within 1e-4 of it.
+#[inline(always)]
+fn keep_unless_interpolated(kt: &mut Vec<f32>, kv: &mut Vec<f32>, k: [f32; 4]) {
+    let [ti, _, vi, vn] = k;
+    if let (Some(&lt), Some(&lv)) = (kt.last(), kv.last()) {
+        if held(lv, vi).is_some_and(|c| vn == c) {
+            return;
+        }
+        if interpolated(lt, lv, k) {
+            return;
+        }
+    }
+    kt.push(ti);
+    kv.push(vi);
+}
+
+/// The value `c` such that keys of value `c` followed by a key of value `c` pass the test of
+/// [`interpolated`] after a last kept value `lv`, when key value `vi` is one: `lv` itself
+/// (the line is flat), or 0 when `lv` is within 1e-4 of it (the line from `lv` down to 0
+/// stays within `|lv|` of 0 for any fraction in 0..=1, as sorted key times give).
+#[inline(always)]
+fn held(lv: f32, vi: f32) -> Option<f32> {
+    if vi == lv && lv.is_finite() {
+        Some(lv)
+    } else if vi == 0.0 && lv.abs() < 1e-4 {
+        Some(0.0)
+    } else {
+        None
+    }
+}
+
+/// Whether the line from the last kept key `(lt, lv)` to the next key passes within 1e-4 of
+/// key `(ti, vi)` (`k` is `[ti, tn, vi, vn]`).
+#[inline(always)]
+fn interpolated(lt: f32, lv: f32, k: [f32; 4]) -> bool {
+    let [ti, tn, vi, vn] = k;
+    let s = (ti - lt) / (tn - lt);
+    (lv + (vn - lv) * s - vi).abs() < 1e-4
+}
+
+/// A curve through the keys (`times` strictly increasing, as [`key_times`] makes them) with
+/// those that their neighbours interpolate dropped.
+fn compress_sums(times: &[f32], sums: &Sums) -> Curve<f32> {
+    let n = times.len();
+    let Some(&t0) = times.first() else {
         return Curve::constant(0.0);
     };
-    if vals.iter().all(|v| (v - v0).abs() < 1e-6) {
+    let v0 = sums.get(0);
+    let (lo, hi) = (sums.lo.min(n), sums.hi().min(n));
+    let stored = &sums.vals[..hi - lo];
+    let outside_too = lo > 0 || hi < n;
+    if (!outside_too || (sums.outside - v0).abs() < 1e-6)
+        && stored.iter().all(|v| (v - v0).abs() < 1e-6)
+    {
         return Curve::constant(v0);
     }
     let mut kt = vec![t0];
     let mut kv = vec![v0];
-    let n = times.len().min(vals.len());
-    for i in 1..n {
+    let generic = |kt: &mut Vec<f32>, kv: &mut Vec<f32>, i: usize| {
         if i + 1 < n {
-            let (lt, lv) = (kt[kt.len() - 1], kv[kv.len() - 1]);
-            let s = (times[i] - lt) / (times[i + 1] - lt);
-            if (lv + (vals[i + 1] - lv) * s - vals[i]).abs() < 1e-4 {
-                continue;
-            }
+            keep_unless_interpolated(
+                kt,
+                kv,
+                [times[i], times[i + 1], sums.get(i), sums.get(i + 1)],
+            );
+        } else {
+            kt.push(times[i]);
+            kv.push(sums.get(i));
         }
+    };
+    let mut i = 1;
+    if sums.outside == 0.0 && v0 == 0.0 {
+        // Zeros between zeros after a zero first key: all pass the test.
+        i = i.max(lo.saturating_sub(1));
+    }
+    while i < lo.min(n) {
+        generic(&mut kt, &mut kv, i);
+        i += 1;
+    }
+    // The stored keys whose next key is stored too, straight from the slices; a run of
+    // keys holding the last kept value passes the test but for its last key.
+    let b = hi.saturating_sub(1);
+    if i < b {
+        let (ts, vs) = (&times[lo..hi], stored);
+        let (mut k, kb) = (i - lo, b - lo);
+        let (mut lt, mut lv) = (kt[kt.len() - 1], kv[kv.len() - 1]);
+        while k < kb {
+            let (vi, vn) = (vs[k], vs[k + 1]);
+            if let Some(c) = held(lv, vi) {
+                let run = vs[k..=kb]
+                    .iter()
+                    .position(|&v| v != c)
+                    .unwrap_or(kb + 1 - k);
+                if run >= 2 {
+                    k += run - 1;
+                    continue;
+                }
+            }
+            if !interpolated(lt, lv, [ts[k], ts[k + 1], vi, vn]) {
+                (lt, lv) = (ts[k], vi);
+                kt.push(lt);
+                kv.push(lv);
+            }
+            k += 1;
+        }
+        i = b;
+    }
+    // The last stored key, then the keys after them, all `outside`: once a zero is kept
+    // after them, zeros pass the test up to the last key.
+    if i < hi {
+        generic(&mut kt, &mut kv, i);
+        i += 1;
+    }
+    let z = sums.outside;
+    while i + 1 < n {
+        if kv.last().is_some_and(|&lv| held(lv, z) == Some(0.0)) {
+            i = n - 1;
+            break;
+        }
+        keep_unless_interpolated(&mut kt, &mut kv, [times[i], times[i + 1], z, z]);
+        i += 1;
+    }
+    if i + 1 == n {
         kt.push(times[i]);
-        kv.push(vals[i]);
+        kv.push(sums.get(i));
     }
     Curve::new(kt, kv).unwrap_or_else(|_| Curve::constant(v0))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use signcast_avatar::nonmanuals::Anchor;
+
+    /// The straightforward forms that the functions above must match bit for bit.
+    pub(crate) fn key_times_ref(duration: f32, rate: f32, envs: &[Envelope]) -> Vec<f32> {
+        let d = if duration.is_finite() {
+            duration.max(0.0)
+        } else {
+            0.0
+        };
+        let rate = if rate.is_finite() && rate > 1.0 {
+            rate
+        } else {
+            100.0
+        };
+        let n = (d * rate).ceil() as usize;
+        let mut t: Vec<f32> = (0..=n).map(|i| (i as f32 / rate).min(d)).collect();
+        for e in envs {
+            let a1 = e.start + e.attack;
+            let r0 = e.release_start();
+            let r1 = e.end();
+            t.extend([e.start - 1e-3, e.start, a1, r0, r1, r1 + 1e-3]);
+        }
+        t.retain(|x| x.is_finite() && *x >= 0.0 && *x <= d);
+        t.sort_by(f32::total_cmp);
+        t.dedup_by(|a, b| (*a - *b).abs() < 1e-4);
+        t
+    }
+
+    pub(crate) fn sums_ref(envs: &[&Envelope], times: &[f32]) -> Vec<f32> {
+        let empty: f32 = std::iter::empty::<f32>().sum();
+        let mut vals = vec![empty; times.len()];
+        let mut active = vec![0usize; times.len()];
+        for e in envs {
+            let lo = times.partition_point(|&t| t < e.start);
+            let hi = lo + times[lo..].partition_point(|&t| e.active(t));
+            for ((v, n), &t) in vals[lo..hi]
+                .iter_mut()
+                .zip(&mut active[lo..hi])
+                .zip(&times[lo..hi])
+            {
+                *v += e.at(t);
+                *n += 1;
+            }
+        }
+        for (v, &n) in vals.iter_mut().zip(&active) {
+            if n < envs.len() && *v == 0.0 {
+                *v = 0.0;
+            }
+        }
+        vals
+    }
+
+    fn compress_ref(times: &[f32], vals: &[f32]) -> Curve<f32> {
+        let (Some(&t0), Some(&v0)) = (times.first(), vals.first()) else {
+            return Curve::constant(0.0);
+        };
+        if vals.iter().all(|v| (v - v0).abs() < 1e-6) {
+            return Curve::constant(v0);
+        }
+        let mut kt = vec![t0];
+        let mut kv = vec![v0];
+        let n = times.len().min(vals.len());
+        for i in 1..n {
+            if i + 1 < n {
+                let (lt, lv) = (kt[kt.len() - 1], kv[kv.len() - 1]);
+                let s = (times[i] - lt) / (times[i + 1] - lt);
+                if (lv + (vals[i + 1] - lv) * s - vals[i]).abs() < 1e-4 {
+                    continue;
+                }
+            }
+            kt.push(times[i]);
+            kv.push(vals[i]);
+        }
+        Curve::new(kt, kv).unwrap_or_else(|_| Curve::constant(v0))
+    }
+
+    fn env(
+        name: &str,
+        amount: f32,
+        start: f32,
+        attack: f32,
+        sustain: f32,
+        release: f32,
+    ) -> Envelope {
+        Envelope {
+            name: name.into(),
+            amount,
+            start_amount: 0.0,
+            end_amount: 0.0,
+            start,
+            attack,
+            sustain,
+            release,
+            anchors: (Anchor::Anchored, Anchor::Elastic),
+            tail: false,
+        }
+    }
+
+    /// Small deterministic pseudo-random numbers (no dependency needed).
+    pub(crate) struct Lcg(pub(crate) u64);
+    impl Lcg {
+        pub(crate) fn next(&mut self) -> f32 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 40) as f32 / (1u64 << 24) as f32
+        }
+    }
+
+    fn bits(c: &Curve<f32>) -> (Vec<u32>, Vec<u32>) {
+        (
+            c.times().iter().map(|t| t.to_bits()).collect(),
+            c.values().iter().map(|v| v.to_bits()).collect(),
+        )
+    }
+
+    #[test]
+    fn fast_forms_match_the_straightforward_ones_bit_for_bit() {
+        let mut r = Lcg(7);
+        for case in 0..400 {
+            let duration = 0.3 + 6.0 * r.next();
+            let count = case % 7;
+            let envs: Vec<Envelope> = (0..count)
+                .map(|k| {
+                    let amount = match k % 4 {
+                        0 => 1.0,
+                        1 => -0.5,
+                        2 => 0.0,
+                        _ => r.next() - 0.5,
+                    };
+                    let mut e = env(
+                        "abcd",
+                        amount,
+                        duration * 1.1 * r.next() - 0.1,
+                        0.3 * r.next(),
+                        if k % 3 == 0 { 0.0 } else { 0.5 * r.next() },
+                        0.3 * r.next(),
+                    );
+                    if k % 5 == 1 {
+                        e.start_amount = 0.3;
+                        e.end_amount = -0.2;
+                    }
+                    e
+                })
+                .collect();
+            let times = key_times(duration, 100.0, &envs);
+            assert_eq!(
+                times.iter().map(|t| t.to_bits()).collect::<Vec<_>>(),
+                key_times_ref(duration, 100.0, &envs)
+                    .iter()
+                    .map(|t| t.to_bits())
+                    .collect::<Vec<_>>()
+            );
+            // Every subset of the envelopes in order, as channels and parts group them.
+            for mask in 0..(1u32 << count) {
+                let mine: Vec<&Envelope> = envs
+                    .iter()
+                    .enumerate()
+                    .filter(|(k, _)| mask & (1 << k) != 0)
+                    .map(|(_, e)| e)
+                    .collect();
+                let sums = envelope_sums(&mine, &times);
+                let dense = sums_ref(&mine, &times);
+                for (i, v) in dense.iter().enumerate() {
+                    assert_eq!(sums.get(i).to_bits(), v.to_bits(), "case {case} key {i}");
+                    let full: f32 = mine.iter().map(|e| e.at(times[i])).sum();
+                    assert_eq!(full.to_bits(), v.to_bits(), "as documented");
+                }
+                assert_eq!(
+                    bits(&compress_sums(&times, &sums)),
+                    bits(&compress_ref(&times, &dense)),
+                    "case {case} mask {mask}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn channels_take_the_first_four_characters() {
+        assert_eq!(cas_prefix("toolongname"), "tool");
+        assert_eq!(cas_prefix("ab"), "ab");
+        assert_eq!(cas_prefix("äöüßx"), "äöüß");
+        let ids = vec!["tool".to_string(), "ab".to_string(), "none".to_string()];
+        let envs = vec![
+            env("toolongname", 1.0, 0.1, 0.1, 0.1, 0.1),
+            env("abc", 1.0, 0.1, 0.1, 0.1, 0.1),
+            env("ab", 0.5, 0.2, 0.1, 0.1, 0.1),
+            env("HTLF", 0.5, 0.2, 0.1, 0.1, 0.1),
+        ];
+        let times = key_times(1.0, 100.0, &envs);
+        let tracks = morph_tracks(&ids, &envs, &times);
+        assert_eq!(tracks.len(), 3);
+        assert!((tracks[0].weight.sample(0.25) - 1.0).abs() < 1e-6);
+        assert!(
+            (tracks[1].weight.sample(0.35) - 0.5).abs() < 1e-6,
+            "abc is not ab"
+        );
+        assert_eq!(tracks[2].weight, Curve::constant(0.0));
+    }
 }

@@ -5,6 +5,7 @@ use glam::{Quat, Vec3};
 use signcast_avatar::nonmanuals::PSEUDOMORPH_RIGS;
 use signcast_clip::{Clip, Curve};
 
+use super::Sums;
 use super::envelope::Envelope;
 
 /// A hold inserted at the end of one sign.
@@ -32,38 +33,126 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
     }
     let map = |t: f32| -> f32 {
         if ordered {
-            let k = holds.partition_point(|h| h.old_end < t - 1e-6);
+            let k = holds.partition_point(|h| before(h, t));
             return t + prefix.get(k).copied().unwrap_or(0.0);
         }
         t + holds
             .iter()
-            .filter(|h| h.old_end < t - 1e-6)
+            .filter(|h| before(h, t))
             .map(|h| h.extra)
             .sum::<f32>()
     };
+    // Key times increase and the running sums do not decrease: the moved keys are in order
+    // (rounded additions keep order; a −0.0 cannot follow a +0.0).
+    let rising = ordered && prefix.windows(2).all(|w| w[0] <= w[1]);
+    let held: Vec<&Hold> = holds.iter().filter(|h| h.extra > 0.0).collect();
+    let mut hold_keys: Vec<(f32, Quat)> = Vec::with_capacity(2 * held.len());
+    let mut mapped: Vec<f32> = Vec::new();
     for b in &mut clip.bones {
         if b.rotation.is_constant() {
             continue;
         }
         let c = &b.rotation;
-        let mut keys: Vec<(f32, Quat)> = c
-            .times()
-            .iter()
-            .zip(c.values())
-            .map(|(&t, &q)| (map(t), q))
-            .collect();
-        for h in holds.iter().filter(|h| h.extra > 0.0) {
+        let (times, values) = (c.times(), c.values());
+        hold_keys.clear();
+        for h in &held {
             let q = c.sample(h.old_end);
-            keys.push((h.old_end + h.shift, q));
-            keys.push((h.old_end + h.shift + h.extra, q));
+            hold_keys.push((h.old_end + h.shift, q));
+            hold_keys.push((h.old_end + h.shift + h.extra, q));
         }
-        keys.sort_by(|a, b| a.0.total_cmp(&b.0));
-        keys.dedup_by(|a, b| (a.0 - b.0).abs() < 1e-5);
-        let (t, v): (Vec<f32>, Vec<Quat>) = keys.into_iter().unzip();
+        // Stable, as the sort of all keys is: equal times keep the order they come in
+        // (they come in order but where holds meet).
+        if !hold_keys
+            .windows(2)
+            .all(|w| w[0].0.total_cmp(&w[1].0).is_le())
+        {
+            hold_keys.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+        mapped.clear();
+        if ordered {
+            // The keys a hold comes before are those after a point in time: the keys
+            // between consecutive such points move by the same running sum.
+            let mut start = 0;
+            for (h, &p) in holds.iter().zip(&prefix) {
+                let end = start + times[start..].partition_point(|&t| !before(h, t));
+                mapped.extend(times[start..end].iter().map(|&t| t + p));
+                start = end;
+            }
+            let p = prefix.last().copied().unwrap_or(0.0);
+            mapped.extend(times[start..].iter().map(|&t| t + p));
+        } else {
+            mapped.extend(times.iter().map(|&t| map(t)));
+        }
+        let (mut t, mut v): (Vec<f32>, Vec<Quat>);
+        if rising || mapped.windows(2).all(|w| w[0].total_cmp(&w[1]).is_le()) {
+            // The moved keys are still in order: merging the hold keys in (after moved keys
+            // at equal times) gives what the stable sort of both would.
+            let n = mapped.len() + hold_keys.len();
+            (t, v) = (Vec::with_capacity(n), Vec::with_capacity(n));
+            let mut from = 0;
+            for &(y, q) in &hold_keys {
+                let at = from + mapped[from..].partition_point(|x| x.total_cmp(&y).is_le());
+                t.extend_from_slice(&mapped[from..at]);
+                v.extend_from_slice(&values[from..at]);
+                t.push(y);
+                v.push(q);
+                from = at;
+            }
+            t.extend_from_slice(&mapped[from..]);
+            v.extend_from_slice(&values[from..]);
+            dedup_keys(&mut t, &mut v);
+        } else {
+            let mut keys: Vec<(f32, Quat)> = mapped
+                .iter()
+                .copied()
+                .zip(values.iter().copied())
+                .chain(hold_keys.iter().copied())
+                .collect();
+            keys.sort_by(|a, b| a.0.total_cmp(&b.0));
+            keys.dedup_by(|a, b| near(a.0, b.0));
+            (t, v) = keys.into_iter().unzip();
+        }
         if let Ok(curve) = Curve::new(t, v) {
             b.rotation = curve;
         }
     }
+}
+
+/// Drops the keys whose time is within the tolerance of the last key kept, as
+/// `dedup_by(|a, b| near(a.0, b.0))` on the pairs would: runs of kept keys move in one copy.
+fn dedup_keys(t: &mut Vec<f32>, v: &mut Vec<Quat>) {
+    let n = t.len().min(v.len());
+    // Up to the first near pair every key is kept where it is.
+    let Some(first) = t[..n].windows(2).position(|w| near(w[1], w[0])) else {
+        return;
+    };
+    let (mut w, mut r) = (first + 1, first + 1);
+    while r < n {
+        if near(t[r], t[w - 1]) {
+            r += 1;
+            continue;
+        }
+        // Kept, and so is each next key not near the one before it.
+        let run = 1 + t[r..n].windows(2).take_while(|p| !near(p[1], p[0])).count();
+        t.copy_within(r..r + run, w);
+        v.copy_within(r..r + run, w);
+        w += run;
+        r += run;
+    }
+    t.truncate(w);
+    v.truncate(w);
+}
+
+/// Whether hold `h` comes before key time `t` (on the old timeline).
+#[inline]
+fn before(h: &Hold, t: f32) -> bool {
+    h.old_end < t - 1e-6
+}
+
+/// Whether two key times count as one (the dedup test of [`retime`]).
+#[inline]
+fn near(a: f32, b: f32) -> bool {
+    (a - b).abs() < 1e-5
 }
 
 /// The clavicle's child that counter-rotates so that the arm keeps its direction when a
@@ -92,9 +181,14 @@ fn measured_axis(code: &str) -> Option<Vec3> {
 /// Turns the pseudomorph envelopes into rotations of their joints (amount = radians, shared
 /// among the joints as measured, §3.7), composed after each joint's own rotation.
 pub fn apply_pseudomorphs(clip: &mut Clip, envs: &[&Envelope], times: &[f32]) {
-    // Per joint: the (axis, share, envelopes of the code) acting on it, in rig order.
-    type Parts<'a> = Vec<(Vec3, f32, Vec<&'a Envelope>)>;
-    let mut joints: Vec<(&'static str, Parts<'_>)> = Vec::new();
+    if envs.is_empty() {
+        return;
+    }
+    // Per code (in rig order) its envelopes; per joint the (axis, share, code) acting on it.
+    let mut codes: Vec<Vec<&Envelope>> = Vec::new();
+    // (axis, share, index into `codes`)
+    type Parts = Vec<(Vec3, f32, usize)>;
+    let mut joints: Vec<(&'static str, Parts)> = Vec::new();
     for rig in &PSEUDOMORPH_RIGS {
         let mine: Vec<&Envelope> = envs
             .iter()
@@ -104,16 +198,35 @@ pub fn apply_pseudomorphs(clip: &mut Clip, envs: &[&Envelope], times: &[f32]) {
         if mine.is_empty() {
             continue;
         }
+        let code = codes.len();
+        codes.push(mine);
         let axis = measured_axis(rig.code)
             .unwrap_or_else(|| Vec3::from_array(rig.axis).normalize_or_zero());
         for &(joint, share) in rig.joints {
-            let part = (axis, share, mine.clone());
+            let part = (axis, share, code);
             match joints.iter_mut().find(|(j, _)| *j == joint) {
                 Some((_, parts)) => parts.push(part),
                 None => joints.push((joint, vec![part])),
             }
         }
     }
+    let times_sorted = times.windows(2).all(|w| w[0].total_cmp(&w[1]).is_le());
+    let merged = |old: &[f32], t: &mut Vec<f32>| {
+        t.clear();
+        if times_sorted {
+            merge_dedup(times, old, t);
+        } else {
+            t.extend(times.iter().chain(old));
+            t.sort_by(f32::total_cmp);
+            t.dedup_by(|a, b| (*a - *b).abs() < 1e-5);
+        }
+    };
+    // Bones that do not move of themselves (one key, almost always at 0) get the same key
+    // times, and so the same sums of each code: worked out once per such key time.
+    let mut still: Option<(u32, Vec<f32>, Vec<Option<Sums>>)> = None;
+    let mut own_t: Vec<f32> = Vec::new();
+    let mut own_sums: Vec<Option<Sums>> = vec![None; codes.len()];
+    let mut vals: Vec<Quat> = Vec::new();
     for (joint, parts) in &joints {
         let compensate = compensating_child(joint);
         for b in clip.bones.iter_mut() {
@@ -123,50 +236,168 @@ pub fn apply_pseudomorphs(clip: &mut Clip, envs: &[&Envelope], times: &[f32]) {
                 continue;
             }
             let old = &b.rotation;
-            let mut t: Vec<f32> = times.iter().chain(old.times()).copied().collect();
-            t.sort_by(f32::total_cmp);
-            t.dedup_by(|a, b| (*a - *b).abs() < 1e-5);
-            // Each part's amount at every key (the sum of its envelopes), and its rotation,
-            // made again only where the amount changes (it holds over attacks' sustains and
-            // is 0 outside the envelopes).
-            let sums: Vec<Vec<f32>> = parts
-                .iter()
-                .map(|(_, _, es)| super::envelope_sums(es, &t))
-                .collect();
-            let mut last: Vec<Option<(u32, Quat)>> = vec![None; parts.len()];
-            let mut delta = |i: usize| -> Quat {
-                let mut q = Quat::IDENTITY;
-                for (((axis, share, _), a), memo) in parts.iter().zip(&sums).zip(&mut last) {
-                    let a = a.get(i).copied().unwrap_or(0.0);
-                    let r = match *memo {
-                        Some((bits, r)) if bits == a.to_bits() => r,
-                        _ => {
-                            let r = Quat::from_axis_angle(*axis, a * share);
-                            *memo = Some((a.to_bits(), r));
-                            r
-                        }
-                    };
-                    q *= r;
-                }
-                q
-            };
-            let mut cursor = 0;
-            let vals: Vec<Quat> = t
-                .iter()
-                .enumerate()
-                .map(|(i, &t)| {
-                    let d = delta(i);
-                    let was = old.sample_from(t, &mut cursor);
-                    if post {
-                        (was * d).normalize()
-                    } else {
-                        (d.inverse() * was).normalize()
+            let (t, sums) = match old.times() {
+                &[key] if old.is_constant() => {
+                    if still.as_ref().is_none_or(|s| s.0 != key.to_bits()) {
+                        let mut t = Vec::new();
+                        merged(old.times(), &mut t);
+                        still = Some((key.to_bits(), t, vec![None; codes.len()]));
                     }
-                })
+                    match &mut still {
+                        Some((_, t, sums)) => (&*t, sums),
+                        None => continue,
+                    }
+                }
+                own => {
+                    merged(own, &mut own_t);
+                    own_sums.iter_mut().for_each(|s| *s = None);
+                    (&own_t, &mut own_sums)
+                }
+            };
+            for &(_, _, code) in parts {
+                if let (Some(slot @ None), Some(es)) = (sums.get_mut(code), codes.get(code)) {
+                    *slot = Some(super::envelope_sums(es, t));
+                }
+            }
+            let parts: Vec<(Vec3, f32, &Sums)> = parts
+                .iter()
+                .filter_map(|&(axis, share, code)| Some((axis, share, sums.get(code)?.as_ref()?)))
                 .collect();
-            b.rotation = compress_quat(&t, &vals);
+            joint_keys(old, post, &parts, t, &mut vals);
+            b.rotation = compress_quat(t, &vals);
         }
     }
+}
+
+/// The rotations of one bone at key times `t`: its own (`old`) with the parts' rotations
+/// (about `axis` by `share` × the sum) composed after it (`post`) or, undone, before it.
+/// Each part's rotation is made again only where its amount changes (it holds over attacks'
+/// sustains and is 0 outside the envelopes), and the result only where that or the bone's
+/// own rotation changes.
+fn joint_keys(
+    old: &Curve<Quat>,
+    post: bool,
+    parts: &[(Vec3, f32, &Sums)],
+    t: &[f32],
+    vals: &mut Vec<Quat>,
+) {
+    vals.clear();
+    vals.reserve(t.len());
+    let n = t.len();
+    let mut rots: Vec<(u32, Quat)> = vec![(0, Quat::IDENTITY); parts.len()];
+    let turn = |was: Quat, d: Quat| {
+        if post {
+            (was * d).normalize()
+        } else {
+            (d.inverse() * was).normalize()
+        }
+    };
+    // A bone without keys of its own has one rotation at every time.
+    let still = old.is_constant().then(|| old.sample(0.0));
+    // Runs of keys over which no amount changes: the parts' rotations are made once per
+    // run, and for a still bone the result too.
+    let mut next = vec![0_usize; parts.len()];
+    let mut cursor = 0;
+    let mut i = 0;
+    // The running products of the parts' rotations in order: after a change only those
+    // from the first changed part on are made again (the same products, the same order).
+    let mut prods = vec![Quat::IDENTITY; parts.len()];
+    while i < n {
+        let mut first = parts.len();
+        for (k, ((axis, share, sums), (memo, nx))) in parts
+            .iter()
+            .zip(rots.iter_mut().zip(next.iter_mut()))
+            .enumerate()
+        {
+            if i == 0 || *nx == i {
+                let a = sums.get(i);
+                if i == 0 || memo.0 != a.to_bits() {
+                    *memo = (a.to_bits(), Quat::from_axis_angle(*axis, a * share));
+                    first = first.min(k);
+                }
+                *nx = next_change(sums, i, n);
+            }
+        }
+        for k in first..parts.len() {
+            let before = if k == 0 { Quat::IDENTITY } else { prods[k - 1] };
+            prods[k] = before * rots[k].1;
+        }
+        let d = prods.last().copied().unwrap_or(Quat::IDENTITY);
+        let end = next.iter().copied().min().unwrap_or(n).clamp(i + 1, n);
+        match still {
+            Some(was) => vals.resize(end, turn(was, d)),
+            None => {
+                // The result is made again where the bone's own rotation changes.
+                let mut last: Option<([u32; 4], Quat)> = None;
+                for &tj in &t[i..end] {
+                    let was = old.sample_from(tj, &mut cursor);
+                    let key = was.to_array().map(f32::to_bits);
+                    let v = match last {
+                        Some((k, v)) if k == key => v,
+                        _ => {
+                            let v = turn(was, d);
+                            last = Some((key, v));
+                            v
+                        }
+                    };
+                    vals.push(v);
+                }
+            }
+        }
+        i = end;
+    }
+}
+
+/// The first key after `i` (of `n`) where the sum's bits differ from those at `i`; `n` if
+/// none does.
+fn next_change(sums: &Sums, i: usize, n: usize) -> usize {
+    let bits = sums.get(i).to_bits();
+    let (lo, hi) = (sums.lo.min(n), sums.hi().min(n));
+    // Before the stored keys the sum is `outside`, as at `i` when `i` is there too.
+    let mut j = (i + 1).max(lo);
+    if j < hi {
+        match sums.vals[j - lo..hi - lo]
+            .iter()
+            .position(|v| v.to_bits() != bits)
+        {
+            Some(k) => return j + k,
+            None => j = hi,
+        }
+    }
+    if j < n && sums.outside.to_bits() != bits {
+        j
+    } else {
+        n
+    }
+}
+
+/// Two sorted lists merged and deduplicated as sorting their concatenation and
+/// `dedup_by(|a, b| (*a - *b).abs() < 1e-5)` would (equal times are equal bits, so which
+/// list they come from does not matter).
+fn merge_dedup(a: &[f32], b: &[f32], out: &mut Vec<f32>) {
+    out.reserve(a.len() + b.len());
+    let mut push = |x: f32| {
+        if let Some(&l) = out.last()
+            && (x - l).abs() < 1e-5
+        {
+            return;
+        }
+        out.push(x);
+    };
+    let (mut i, mut j) = (0, 0);
+    while let (Some(&x), Some(&y)) = (a.get(i), b.get(j)) {
+        if y.total_cmp(&x).is_lt() {
+            push(y);
+            j += 1;
+        } else {
+            push(x);
+            i += 1;
+        }
+    }
+    a[i.min(a.len())..]
+        .iter()
+        .chain(&b[j.min(b.len())..])
+        .for_each(|&x| push(x));
 }
 
 /// A rotation curve with keys that their neighbours interpolate closely dropped.
@@ -179,6 +410,219 @@ mod tests {
     use super::*;
     use signcast_avatar::nonmanuals::Anchor;
     use signcast_clip::{BoneTrack, SignSpan};
+
+    use crate::nonmanual::tests::{Lcg, key_times_ref, sums_ref};
+
+    /// The straightforward forms that the functions above must match bit for bit.
+    fn retime_ref(clip: &mut Clip, holds: &[Hold]) {
+        let map = |t: f32| -> f32 {
+            t + holds
+                .iter()
+                .filter(|h| h.old_end < t - 1e-6)
+                .map(|h| h.extra)
+                .sum::<f32>()
+        };
+        for b in &mut clip.bones {
+            if b.rotation.is_constant() {
+                continue;
+            }
+            let c = &b.rotation;
+            let mut keys: Vec<(f32, Quat)> = c
+                .times()
+                .iter()
+                .zip(c.values())
+                .map(|(&t, &q)| (map(t), q))
+                .collect();
+            for h in holds.iter().filter(|h| h.extra > 0.0) {
+                let q = c.sample(h.old_end);
+                keys.push((h.old_end + h.shift, q));
+                keys.push((h.old_end + h.shift + h.extra, q));
+            }
+            keys.sort_by(|a, b| a.0.total_cmp(&b.0));
+            keys.dedup_by(|a, b| (a.0 - b.0).abs() < 1e-5);
+            let (t, v): (Vec<f32>, Vec<Quat>) = keys.into_iter().unzip();
+            if let Ok(curve) = Curve::new(t, v) {
+                b.rotation = curve;
+            }
+        }
+    }
+
+    fn apply_ref(clip: &mut Clip, envs: &[&Envelope], times: &[f32]) {
+        type Parts<'a> = Vec<(Vec3, f32, Vec<&'a Envelope>)>;
+        let mut joints: Vec<(&'static str, Parts<'_>)> = Vec::new();
+        for rig in &PSEUDOMORPH_RIGS {
+            let mine: Vec<&Envelope> = envs
+                .iter()
+                .copied()
+                .filter(|e| e.name == rig.code)
+                .collect();
+            if mine.is_empty() {
+                continue;
+            }
+            let axis = measured_axis(rig.code)
+                .unwrap_or_else(|| Vec3::from_array(rig.axis).normalize_or_zero());
+            for &(joint, share) in rig.joints {
+                let part = (axis, share, mine.clone());
+                match joints.iter_mut().find(|(j, _)| *j == joint) {
+                    Some((_, parts)) => parts.push(part),
+                    None => joints.push((joint, vec![part])),
+                }
+            }
+        }
+        for (joint, parts) in &joints {
+            let compensate = compensating_child(joint);
+            for b in clip.bones.iter_mut() {
+                let post = b.bone == *joint;
+                let pre = compensate == Some(b.bone.as_str());
+                if !post && !pre {
+                    continue;
+                }
+                let old = &b.rotation;
+                let mut t: Vec<f32> = times.iter().chain(old.times()).copied().collect();
+                t.sort_by(f32::total_cmp);
+                t.dedup_by(|a, b| (*a - *b).abs() < 1e-5);
+                let sums: Vec<Vec<f32>> = parts.iter().map(|(_, _, es)| sums_ref(es, &t)).collect();
+                let mut cursor = 0;
+                let vals: Vec<Quat> = t
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &t)| {
+                        let mut d = Quat::IDENTITY;
+                        for ((axis, share, _), a) in parts.iter().zip(&sums) {
+                            d *= Quat::from_axis_angle(*axis, a[i] * share);
+                        }
+                        let was = old.sample_from(t, &mut cursor);
+                        if post {
+                            (was * d).normalize()
+                        } else {
+                            (d.inverse() * was).normalize()
+                        }
+                    })
+                    .collect();
+                b.rotation = compress_quat(&t, &vals);
+            }
+        }
+    }
+
+    fn quat_bits(c: &Clip) -> Vec<(Vec<u32>, Vec<[u32; 4]>)> {
+        c.bones
+            .iter()
+            .map(|b| {
+                (
+                    b.rotation.times().iter().map(|t| t.to_bits()).collect(),
+                    b.rotation
+                        .values()
+                        .iter()
+                        .map(|q| q.to_array().map(f32::to_bits))
+                        .collect(),
+                )
+            })
+            .collect()
+    }
+
+    fn random_clip(r: &mut Lcg, duration: f32, still: usize) -> Clip {
+        let names = [
+            "HEAD", "NEC1", "SPI1", "SPI3", "LCLR", "LUPA", "RCLR", "RUPA", "LEYE", "RWRI",
+        ];
+        let bones = names
+            .iter()
+            .enumerate()
+            .map(|(k, name)| {
+                let rotation = if k == 8 {
+                    Curve::new(vec![0.5], vec![Quat::from_rotation_y(r.next())]).unwrap()
+                } else if (k + still) % 3 == 2 {
+                    Curve::constant(Quat::from_rotation_y(r.next()))
+                } else {
+                    let n = 2 + (duration * 25.0 * r.next()) as usize;
+                    let times: Vec<f32> = (0..n).map(|i| i as f32 * duration / n as f32).collect();
+                    let mut q = Quat::from_rotation_x(r.next());
+                    let values = (0..n)
+                        .map(|i| {
+                            // Held stretches as well as moves.
+                            if i % 4 != 0 {
+                                q = (q * Quat::from_rotation_z(0.3 * r.next())).normalize();
+                            }
+                            q
+                        })
+                        .collect();
+                    Curve::new(times, values).unwrap()
+                };
+                BoneTrack {
+                    bone: (*name).into(),
+                    rest_translation: Vec3::ZERO,
+                    rotation,
+                }
+            })
+            .collect();
+        Clip {
+            bones,
+            morphs: Vec::new(),
+            signs: Vec::new(),
+            duration,
+        }
+    }
+
+    #[test]
+    fn fast_forms_match_the_straightforward_ones_bit_for_bit() {
+        let mut r = Lcg(11);
+        let codes = [
+            "HTLF", "HTRR", "BTLF", "LSR", "LSF", "RSEP", "LEU", "LER", "HNOU",
+        ];
+        for case in 0..120 {
+            let duration = 0.5 + 4.0 * r.next();
+            let base = random_clip(&mut r, duration, case);
+            // Holds, sometimes out of order.
+            let mut shift = 0.0;
+            let mut holds: Vec<Hold> = (0..(case % 5))
+                .map(|k| {
+                    let extra = if k % 2 == 0 { 0.5 * r.next() } else { 0.0 };
+                    let h = Hold {
+                        old_end: duration * (k as f32 + r.next()) / 5.0,
+                        shift,
+                        extra,
+                    };
+                    shift += extra;
+                    h
+                })
+                .collect();
+            if case % 3 == 0 {
+                // Holds at key times: their keys fall on moved keys.
+                let keys = base.bones[0].rotation.times().to_vec();
+                for h in &mut holds {
+                    let k = keys.partition_point(|&t| t < h.old_end).min(keys.len() - 1);
+                    h.old_end = keys[k];
+                }
+            }
+            if case % 7 == 3 {
+                holds.reverse();
+            }
+            let (mut a, mut b) = (base.clone(), base.clone());
+            retime(&mut a, &holds);
+            retime_ref(&mut b, &holds);
+            assert_eq!(quat_bits(&a), quat_bits(&b), "retime, case {case}");
+
+            let envs: Vec<Envelope> = (0..(1 + case % 6))
+                .map(|k| Envelope {
+                    name: codes[(case + 3 * k) % codes.len()].into(),
+                    amount: r.next() - 0.5,
+                    start_amount: if k % 3 == 1 { 0.1 } else { 0.0 },
+                    end_amount: 0.0,
+                    start: duration * r.next() - 0.05,
+                    attack: 0.3 * r.next(),
+                    sustain: if k % 2 == 0 { 0.0 } else { r.next() },
+                    release: 0.3 * r.next(),
+                    anchors: (Anchor::Anchored, Anchor::Elastic),
+                    tail: false,
+                })
+                .collect();
+            let refs: Vec<&Envelope> = envs.iter().collect();
+            let times = key_times_ref(duration, 100.0, &envs);
+            let (mut a, mut b) = (base.clone(), base);
+            apply_pseudomorphs(&mut a, &refs, &times);
+            apply_ref(&mut b, &refs, &times);
+            assert_eq!(quat_bits(&a), quat_bits(&b), "pseudomorphs, case {case}");
+        }
+    }
 
     fn clip() -> Clip {
         let track = |bone: &str, rotation| BoneTrack {

@@ -23,6 +23,10 @@ pub enum Code {
 
 /// The tiers of a sign as steps of codes, in tier order.
 pub fn tiers(nm: &Nonmanual) -> Vec<Vec<Vec<Code>>> {
+    // Most signs have no nonmanuals.
+    if nm.is_empty() {
+        return Vec::new();
+    }
     fn steps<T>(tier: &Option<Tier<T>>, f: impl Fn(&T) -> Code) -> Option<Vec<Vec<Code>>> {
         tier.as_ref().map(|t| {
             t.steps
