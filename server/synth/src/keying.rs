@@ -240,20 +240,26 @@ impl Warp {
     }
 }
 
+/// The constant curve of keys that do not move (`fallback` for none), or `None` when some key
+/// moves. Same rotation up to rounding: a dot-product test cannot tell (1 − 1e-9 is 1.0 in f32).
+fn still_curve(vals: &[Quat], fallback: Quat) -> Option<Curve<Quat>> {
+    let Some(&first) = vals.first() else {
+        return Some(Curve::constant(fallback));
+    };
+    vals.iter()
+        .all(|&q| q == first || same_rotation(q, first, 1e-12))
+        .then(|| Curve::constant(first))
+}
+
 /// A curve through every key but the inside of held runs, constant when nothing moves. Keys
 /// are made at the clip's frame rate, so sampling at that rate reads them back exactly.
 /// Dropping the keys that neighbours interpolate ([`compress`]) tested every key of every
 /// moving bone to drop 62 % of them on the corpus, and cost more than it saved.
 fn every_key(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Quat> {
-    let Some(&first) = vals.first() else {
-        return Curve::constant(fallback);
-    };
-    if vals
-        .iter()
-        .all(|&q| q == first || same_rotation(q, first, 1e-12))
-    {
-        return Curve::constant(first);
+    if let Some(still) = still_curve(vals, fallback) {
+        return still;
     }
+    let first = vals.first().copied().unwrap_or(fallback);
     let n = vals.len().min(times.len());
     // Inside a run of equal keys the first and last hold the value exactly: the ones between
     // are dropped (sampling then skips the run in one step).
@@ -272,16 +278,10 @@ fn every_key(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Quat> {
 /// A curve through the keys, constant when nothing moves, with keys dropped where their
 /// neighbours interpolate them closely (sampling stays cheap).
 pub(crate) fn compress(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Quat> {
-    let Some(&first) = vals.first() else {
-        return Curve::constant(fallback);
-    };
-    // Same rotation up to rounding (a dot-product test cannot tell: 1 − 1e-9 is 1.0 in f32).
-    if vals
-        .iter()
-        .all(|&q| q == first || same_rotation(q, first, 1e-12))
-    {
-        return Curve::constant(first);
+    if let Some(still) = still_curve(vals, fallback) {
+        return still;
     }
+    let first = vals.first().copied().unwrap_or(fallback);
     let n = vals.len().min(times.len());
     let mut kt = Vec::with_capacity(n);
     let mut kv = Vec::with_capacity(n);
