@@ -263,14 +263,23 @@ fn every_key(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Quat> {
     let n = vals.len().min(times.len());
     // Inside a run of equal keys the first and last hold the value exactly: the ones between
     // are dropped (sampling then skips the run in one step).
+    let (times, vals) = (&times[..n], &vals[..n]);
+    let (Some((&t0, inner)), Some(&q_end)) = (times.split_first(), vals.last()) else {
+        return Curve::constant(first);
+    };
     let mut kt = Vec::with_capacity(n);
     let mut kv = Vec::with_capacity(n);
-    for i in 0..n {
-        let q = vals[i];
-        if i == 0 || i + 1 == n || q != vals[i - 1] || q != vals[i + 1] {
-            kt.push(times[i]);
-            kv.push(q);
+    kt.push(t0);
+    kv.push(first);
+    for (w, &t) in vals.windows(3).zip(inner) {
+        if w[1] != w[0] || w[1] != w[2] {
+            kt.push(t);
+            kv.push(w[1]);
         }
+    }
+    if let Some(&t_end) = inner.last() {
+        kt.push(t_end);
+        kv.push(q_end);
     }
     Curve::new(kt, kv).unwrap_or_else(|_| Curve::constant(first))
 }
