@@ -62,8 +62,8 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
     let names: Vec<&str> = clip.morphs.iter().map(|m| cut4(&m.morph)).collect();
     // Each bone's element as last written (`{"id4cc":"…","trans":[…],"rot":[…]}`), the length
     // of its part before the rotation, and the rotation it was written for: most bones do not
-    // move in a frame, so their text is reused instead of formatted again.
-    // A bone's text is rewritten in place (its head kept), so a moving bone allocates nothing.
+    // move in a frame, so their text is reused instead of formatted again; a moving bone's is
+    // rewritten in place after its head, allocating nothing.
     let mut written: Vec<(Option<[u32; 4]>, usize, Vec<u8>)> = clip
         .bones
         .iter()

@@ -7,47 +7,45 @@ use crate::ClipError;
 /// How a value moves between two keys.
 pub trait Interpolate: Copy + PartialEq {
     /// The value a fraction `s` (0..=1) of the way from `a` to `b`.
-    fn interpolate(a: Self, b: Self, s: f32) -> Self {
-        Self::blend(a, Self::align(a, b), s)
-    }
-
-    /// `b` made ready for [`Interpolate::blend`] from `a` (a quaternion on `a`'s side of the
-    /// sphere): done once per segment when sampling forward.
-    fn align(_a: Self, b: Self) -> Self {
-        b
-    }
-
-    /// [`Interpolate::interpolate`] from `a` to an `aligned` end.
-    fn blend(a: Self, aligned: Self, s: f32) -> Self;
+    fn interpolate(a: Self, b: Self, s: f32) -> Self;
 }
 
 impl Interpolate for f32 {
     #[inline]
-    fn blend(a: Self, b: Self, s: f32) -> Self {
+    fn interpolate(a: Self, b: Self, s: f32) -> Self {
         a + (b - a) * s
     }
 }
 
 impl Interpolate for Vec3 {
     #[inline]
-    fn blend(a: Self, b: Self, s: f32) -> Self {
+    fn interpolate(a: Self, b: Self, s: f32) -> Self {
         a.lerp(b, s)
     }
 }
 
-/// Normalised linear interpolation on the short arc: keys are dense enough that nlerp's speed
-/// error is far below what a viewer sees, and it costs a fraction of slerp.
 impl Interpolate for Quat {
+    /// Normalised linear interpolation on the short arc: keys are dense enough that nlerp's
+    /// speed error is far below what a viewer sees, and it costs a fraction of slerp. One
+    /// normalisation (glam's `Quat::lerp` checks the arc and normalises again).
     #[inline]
-    fn align(a: Self, b: Self) -> Self {
-        if a.dot(b) < 0.0 { -b } else { b }
-    }
-
-    /// One normalisation (glam's `Quat::lerp` normalises and checks the arc again).
-    #[inline]
-    fn blend(a: Self, b: Self, s: f32) -> Self {
+    fn interpolate(a: Self, b: Self, s: f32) -> Self {
+        let b = if a.dot(b) < 0.0 { -b } else { b };
         (a + (b - a) * s).normalize()
     }
+}
+
+/// The value at `t` on the segment from key `(t0, a)` to key `(t1, b)` (`t0 <= t`): a key
+/// exactly when the segment holds (nlerp of equal keys differs by rounding, and forward
+/// sampling skips held segments) or `t` is on its first key (frames sampled at the key rate
+/// read keys back).
+#[inline]
+fn on_segment<T: Interpolate>(t0: f32, t1: f32, a: T, b: T, t: f32) -> T {
+    if a == b || t == t0 {
+        return a;
+    }
+    let s = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
+    T::interpolate(a, b, s)
 }
 
 /// A curve of keys at strictly increasing times (seconds), linearly interpolated and held
@@ -151,19 +149,13 @@ impl<T: Interpolate> Curve<T> {
         if next >= self.times.len() {
             return self.values[self.values.len() - 1];
         }
-        let (a, b) = (self.values[next - 1], self.values[next]);
-        if a == b {
-            // A held segment is its key exactly (nlerp of equal keys differs by rounding),
-            // which is what lets forward sampling skip it.
-            return a;
-        }
-        let (t0, t1) = (self.times[next - 1], self.times[next]);
-        if t == t0 {
-            // On a key: the key itself (frames sampled at the key rate read keys back).
-            return a;
-        }
-        let s = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
-        T::interpolate(a, b, s)
+        on_segment(
+            self.times[next - 1],
+            self.times[next],
+            self.values[next - 1],
+            self.values[next],
+            t,
+        )
     }
 
     /// Time of the last key.
@@ -237,23 +229,18 @@ impl<'a, T: Interpolate> Playhead<'a, T> {
         }
         self.start = times[self.next - 1];
         self.until = times[self.next];
-        let (a, b) = (values[self.next - 1], values[self.next]);
-        // A held segment is its key exactly (as in `Curve::between`).
-        self.held = a == b;
-        if self.held || t == self.start {
-            return a;
-        }
-        let s = ((t - self.start) / (self.until - self.start)).clamp(0.0, 1.0);
-        T::interpolate(a, b, s)
+        self.held = values[self.next - 1] == values[self.next];
+        self.between(t)
     }
 
     fn between(&self, t: f32) -> T {
-        let (a, b) = (self.values[self.next - 1], self.values[self.next]);
-        if t == self.start {
-            return a;
-        }
-        let s = ((t - self.start) / (self.until - self.start)).clamp(0.0, 1.0);
-        T::interpolate(a, b, s)
+        on_segment(
+            self.start,
+            self.until,
+            self.values[self.next - 1],
+            self.values[self.next],
+            t,
+        )
     }
 }
 

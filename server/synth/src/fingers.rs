@@ -2,6 +2,7 @@
 //! configuration, in the order of [`crate::skeleton::Arm::fingers`].
 
 use glam::Quat;
+use signcast_clip::Interpolate;
 use signcast_sigml::document::HandConfig;
 
 use crate::handshape::{Hands, Side};
@@ -93,14 +94,6 @@ pub fn blend_into(a: &[Quat], b: &[Quat], s: f32, out: &mut Vec<Quat>) {
     out.clear();
     out.resize(n, Quat::IDENTITY);
     for ((o, &x), &y) in out.iter_mut().zip(&a[..n]).zip(&b[..n]) {
-        *o = nlerp_short(x, y, s);
+        *o = Quat::interpolate(x, y, s);
     }
-}
-
-/// Normalised linear interpolation on the short arc, normalised once (glam's `lerp` takes the
-/// dot product again and normalises too).
-#[inline]
-fn nlerp_short(x: Quat, y: Quat, s: f32) -> Quat {
-    let y = if x.dot(y) < 0.0 { -y } else { y };
-    (x + (y - x) * s).normalize()
 }

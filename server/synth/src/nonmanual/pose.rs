@@ -31,11 +31,8 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
         let last = prefix.last().copied().unwrap_or(0.0);
         prefix.push(last + h.extra);
     }
+    // Holds out of order: each key's shift summed over the holds before it.
     let map = |t: f32| -> f32 {
-        if ordered {
-            let k = holds.partition_point(|h| before(h, t));
-            return t + prefix.get(k).copied().unwrap_or(0.0);
-        }
         t + holds
             .iter()
             .filter(|h| before(h, t))
@@ -218,7 +215,7 @@ pub fn apply_pseudomorphs(clip: &mut Clip, envs: &[&Envelope], times: &[f32]) {
         } else {
             t.extend(times.iter().chain(old));
             t.sort_by(f32::total_cmp);
-            t.dedup_by(|a, b| (*a - *b).abs() < 1e-5);
+            t.dedup_by(|a, b| near(*a, *b));
         }
     };
     // Bones that do not move of themselves (one key, almost always at 0) get the same key
@@ -372,13 +369,13 @@ fn next_change(sums: &Sums, i: usize, n: usize) -> usize {
 }
 
 /// Two sorted lists merged and deduplicated as sorting their concatenation and
-/// `dedup_by(|a, b| (*a - *b).abs() < 1e-5)` would (equal times are equal bits, so which
+/// `dedup_by(|a, b| near(*a, *b))` would (equal times are equal bits, so which
 /// list they come from does not matter).
 fn merge_dedup(a: &[f32], b: &[f32], out: &mut Vec<f32>) {
     out.reserve(a.len() + b.len());
     let mut push = |x: f32| {
         if let Some(&l) = out.last()
-            && (x - l).abs() < 1e-5
+            && near(x, l)
         {
             return;
         }
