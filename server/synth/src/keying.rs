@@ -49,12 +49,14 @@ pub fn build_clip(rig: &Rig, tl: &Timeline, key_rate: f32) -> Clip {
         .filter(|&j| j < n)
         .collect();
     let mut warp = Warp::identity(dur, key_rate);
-    let mut keyed = key(rig, tl, &driven, &warp, key_rate);
+    let mut keyed = key(rig, tl, &driven, &warp, key_rate, None);
     for _ in 0..MAX_WARP_PASSES {
-        if !warp.slow_down(&keyed, MAX_WRIST_SPEED) {
+        let Some(first) = warp.slow_down(&keyed, MAX_WRIST_SPEED) else {
             break;
-        }
-        keyed = key(rig, tl, &driven, &warp, key_rate);
+        };
+        // Keys before the first slowed cell show the same timeline times as before.
+        let unchanged = warp.at[first];
+        keyed = key(rig, tl, &driven, &warp, key_rate, Some((&keyed, unchanged)));
     }
 
     let mut slot: Vec<Option<usize>> = vec![None; n];
@@ -107,7 +109,17 @@ struct Keyed {
     wrists: Vec<[Vec3; 2]>,
 }
 
-fn key(rig: &Rig, tl: &Timeline, driven: &[usize], warp: &Warp, key_rate: f32) -> Keyed {
+/// Keys every driven bone at `key_rate` through `warp`. With `earlier` (the keys of a previous
+/// warp and a clip time before which both warps agree), keys before that time are copied
+/// rather than solved again.
+fn key(
+    rig: &Rig,
+    tl: &Timeline,
+    driven: &[usize],
+    warp: &Warp,
+    key_rate: f32,
+    earlier: Option<(&Keyed, f32)>,
+) -> Keyed {
     let sk = &rig.sk;
     let total = warp.forward(tl.duration.max(0.0));
     let steps = ((total * key_rate).ceil() as usize).max(1);
@@ -120,12 +132,26 @@ fn key(rig: &Rig, tl: &Timeline, driven: &[usize], warp: &Warp, key_rate: f32) -
     // Bone-major: the keys of driven bone k are keys[k * nt..(k + 1) * nt].
     let mut keys: Vec<Quat> = vec![Quat::IDENTITY; nt * driven.len()];
     let mut wrists = Vec::with_capacity(nt);
+    let mut reused = 0;
+    if let Some((old, before)) = earlier {
+        let ont = old.times.len();
+        reused = times
+            .iter()
+            .zip(&old.times)
+            .take_while(|&(&t, &o)| t < before && t == o)
+            .count()
+            .min(ont);
+        for k in 0..driven.len() {
+            keys[k * nt..k * nt + reused].copy_from_slice(&old.keys[k * ont..k * ont + reused]);
+        }
+        wrists.extend_from_slice(&old.wrists[..reused]);
+    }
     let mut local = sk.bind.clone();
     let mut poses = [rig.wait[0].clone(), rig.wait[1].clone()];
     let mut pool = Vec::new();
     let arms =
         [Hand::Dominant, Hand::Nondominant].map(|h| crate::ik::Prepared::new(sk, &rig.rest, h));
-    for (i, &t) in source.iter().enumerate() {
+    for (i, &t) in source.iter().enumerate().skip(reused) {
         let mut at = [Vec3::ZERO; 2];
         for hand in [Hand::Dominant, Hand::Nondominant] {
             let h = hand.index();
@@ -209,9 +235,9 @@ impl Warp {
     }
 
     /// Slows the grid cells under every key step where a wrist moves faster than `limit`;
-    /// returns whether anything changed.
-    fn slow_down(&mut self, keyed: &Keyed, limit: f32) -> bool {
-        let mut changed = false;
+    /// returns the first cell changed, if any.
+    fn slow_down(&mut self, keyed: &Keyed, limit: f32) -> Option<usize> {
+        let mut changed: Option<usize> = None;
         for k in 1..keyed.times.len() {
             let dt = keyed.times[k] - keyed.times[k - 1];
             if dt <= 1e-6 {
@@ -231,9 +257,9 @@ impl Warp {
             for r in &mut self.rate[first..last] {
                 *r *= factor;
             }
-            changed = true;
+            changed = Some(changed.map_or(first, |c| c.min(first)));
         }
-        if changed {
+        if changed.is_some() {
             self.integrate();
         }
         changed
