@@ -1187,11 +1187,14 @@ impl Planner<'_> {
                 *slot = q;
             }
         }
+        let mut frames = crate::skeleton::FramesIn::new(self.sk, &local, arm.wrist);
+        // (rot * p) · dir is p · (rot⁻¹ dir): one rotation, not one per site.
+        let dir_local = rot.inverse() * dir;
         self.sk
             .hand_sites(self.hand)
             .iter()
-            .filter_map(|&(j, off)| self.sk.point_in_frame(&local, arm.wrist, j, off))
-            .map(|p| (rot * p).dot(dir))
+            .filter_map(|&(j, off)| frames.point(j, off))
+            .map(|p| p.dot(dir_local))
             .fold(0.0_f32, f32::max)
     }
 
