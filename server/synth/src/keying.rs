@@ -408,14 +408,14 @@ mod tests {
         let mut w1 = w0.clone();
         w1.wrist += Vec3::new(0.0, 0.6, 0.0);
         let stroke = |t0: f32, t1: f32, from: &HandPose, to: &HandPose| {
-            motion::Item::Stroke(motion::Stroke {
+            motion::Item::Stroke(motion::Stroke::new(
                 t0,
                 t1,
-                from: from.clone(),
-                to: to.clone(),
-                path: motion::Path::Line,
-                profile: Profile::Linear,
-            })
+                from.clone(),
+                to.clone(),
+                motion::Path::Line,
+                Profile::Linear,
+            ))
         };
         let tl = Timeline {
             hands: [

@@ -59,10 +59,13 @@ pub enum Path {
 pub struct Stroke {
     pub t0: f32,
     pub t1: f32,
-    pub from: HandPose,
-    pub to: HandPose,
+    from: HandPose,
+    to: HandPose,
     pub path: Path,
     pub profile: Profile,
+    /// `from` and `to` have the same finger rotations (most strokes keep their handshape):
+    /// known once, not compared joint by joint at every key.
+    still_fingers: bool,
 }
 
 /// A piece of a hand's timeline.
@@ -224,6 +227,32 @@ pub fn end_pose(items: &[Item], before: &HandPose) -> HandPose {
 }
 
 impl Stroke {
+    pub fn new(
+        t0: f32,
+        t1: f32,
+        from: HandPose,
+        to: HandPose,
+        path: Path,
+        profile: Profile,
+    ) -> Self {
+        let still_fingers = from.fingers == to.fingers;
+        Self {
+            t0,
+            t1,
+            from,
+            to,
+            path,
+            profile,
+            still_fingers,
+        }
+    }
+
+    /// Makes the stroke end in `to` instead.
+    pub fn set_to(&mut self, to: HandPose) {
+        self.still_fingers = self.from.fingers == to.fingers;
+        self.to = to;
+    }
+
     pub fn eval(&self, t: f32) -> HandPose {
         let mut out = empty_pose();
         self.eval_into(t, &mut out);
@@ -241,7 +270,7 @@ impl Stroke {
         let s = self.profile.at(u);
         let mut wrist = self.from.wrist.lerp(self.to.wrist, s);
         let mut rot = nlerp(self.from.rot, self.to.rot, s);
-        if self.from.fingers == self.to.fingers {
+        if self.still_fingers {
             // Most strokes keep their handshape: a copy, not one blend per finger joint per
             // key (the blend of equal rotations differs from them by rounding only).
             out.fingers.clear();
@@ -853,19 +882,19 @@ impl Planner<'_> {
                         .collect(),
                 };
                 let fix_dist = (fix.wrist - start.wrist).length();
-                let fix_stroke = Item::Stroke(Stroke {
+                let fix_stroke = Item::Stroke(Stroke::new(
                     t0,
-                    t1: t1.max(t0 + 1e-3),
-                    from: start.clone(),
-                    to: fix,
-                    path: Path::Line,
-                    profile: Profile::Targetted.limited(
+                    t1.max(t0 + 1e-3),
+                    start.clone(),
+                    fix,
+                    Path::Line,
+                    Profile::Targetted.limited(
                         fix_dist,
                         (t1 - t0).max(1e-3),
                         crate::timing::STEP_FPS,
                         crate::timing::MAX_STEP,
                     ),
-                });
+                ));
                 let item = Item::Par {
                     t0,
                     t1: t1.max(t0 + 1e-3),
@@ -931,14 +960,7 @@ impl Planner<'_> {
             crate::timing::STEP_FPS,
             crate::timing::MAX_STEP,
         );
-        let s = Stroke {
-            t0,
-            t1,
-            from: st.pose.clone(),
-            to,
-            path,
-            profile,
-        };
+        let s = Stroke::new(t0, t1, st.pose.clone(), to, path, profile);
         st.pose = s.eval(t1);
         out.push(Item::Stroke(s));
     }

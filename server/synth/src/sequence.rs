@@ -476,20 +476,20 @@ fn plan_manual(
             init[h].clone()
         };
         states[h].pose = target.clone();
-        items[h].push(Item::Stroke(Stroke {
-            t0: start,
-            t1: t_motion,
-            from: prev[h].clone(),
-            to: target.clone(),
-            path: Path::Line,
+        items[h].push(Item::Stroke(Stroke::new(
+            start,
+            t_motion,
+            prev[h].clone(),
+            target.clone(),
+            Path::Line,
             // A sign that is only a posture moves there as a targetted move.
-            profile: trans_profile.limited(
+            trans_profile.limited(
                 (target.wrist - prev[h].wrist).length(),
                 trans,
                 crate::timing::STEP_FPS,
                 crate::timing::MAX_STEP,
             ),
-        }));
+        )));
         if h == 1 && !nd_active {
             continue;
         }
@@ -520,14 +520,14 @@ fn plan_manual(
                         let Item::Reversed { items: part, .. } = reversed else {
                             continue;
                         };
-                        items[h].push(Item::Stroke(Stroke {
-                            t0: t_start,
-                            t1: t_start + d,
-                            from: here,
-                            to: begin,
-                            path: Path::Line,
-                            profile: Profile::Smooth,
-                        }));
+                        items[h].push(Item::Stroke(Stroke::new(
+                            t_start,
+                            t_start + d,
+                            here,
+                            begin,
+                            Path::Line,
+                            Profile::Smooth,
+                        )));
                         items[h].push(Item::Reversed {
                             t0: t_start + d,
                             t1: t,
@@ -551,7 +551,7 @@ fn plan_manual(
             // The hand went to where its reversed motions begin rather than jump there.
             let begin = motion::eval_items(&items[h][1..], t_motion, &target);
             if let Some(Item::Stroke(s)) = items[h].first_mut() {
-                s.to = begin;
+                s.set_to(begin);
             }
         }
         ends[h] = t;
@@ -568,14 +568,14 @@ fn plan_manual(
         let last = motion::end_pose(&items[h], &prev[h]);
         let last_t = items[h].last().map_or(start, Item::end);
         if last_t < end - 1e-4 {
-            items[h].push(Item::Stroke(Stroke {
-                t0: last_t,
-                t1: end,
-                from: last.clone(),
-                to: last,
-                path: Path::Line,
-                profile: Profile::Linear,
-            }));
+            items[h].push(Item::Stroke(Stroke::new(
+                last_t,
+                end,
+                last.clone(),
+                last,
+                Path::Line,
+                Profile::Linear,
+            )));
         }
     }
     let end_pose = [
