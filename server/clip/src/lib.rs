@@ -27,6 +27,8 @@
 pub mod cas;
 mod curve;
 
+use std::sync::Arc;
+
 use curve::Playhead;
 pub use curve::{Curve, Interpolate};
 use glam::{Quat, Vec3};
@@ -47,8 +49,8 @@ pub enum ClipError {
 /// The rotation of one bone over time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BoneTrack {
-    /// The bone's four-character name.
-    pub bone: String,
+    /// The bone's four-character name (shared: every clip of an avatar names the same bones).
+    pub bone: Arc<str>,
     /// The constant offset of the bone from its parent, metres (CAS `trans`).
     pub rest_translation: Vec3,
     /// The full local rotation of the bone (not relative to rest).
@@ -58,8 +60,8 @@ pub struct BoneTrack {
 /// The weight of one morph target over time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MorphTrack {
-    /// The morph's name as the avatar gives it.
-    pub morph: String,
+    /// The morph's name as the avatar gives it (shared, like [`BoneTrack::bone`]).
+    pub morph: Arc<str>,
     pub weight: Curve<f32>,
 }
 

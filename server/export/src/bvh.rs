@@ -38,7 +38,7 @@ pub fn to_bvh(clip: &Clip, parents: &[Option<usize>], fps: f32) -> Result<String
             Some(p) => {
                 return Err(ExportError::Rig(format!(
                     "bone {i} ({}): parent {p} does not come before it",
-                    clip.bones.get(i).map_or("", |b| b.bone.as_str())
+                    clip.bones.get(i).map_or("", |b| &*b.bone)
                 )));
             }
             None => roots.push(i),

@@ -51,7 +51,7 @@ pub fn to_gltf_with_animation(glb: &[u8], clip: &Clip, fps: f32) -> Result<Vec<u
         .filter_map(|(b, track)| {
             node_names
                 .iter()
-                .position(|n| *n == track.bone)
+                .position(|n| **n == *track.bone)
                 .map(|n| (b, n))
         })
         .collect();
@@ -75,7 +75,7 @@ pub fn to_gltf_with_animation(glb: &[u8], clip: &Clip, fps: f32) -> Result<Vec<u
             let map: Vec<Option<usize>> = (0..count)
                 .map(|t| {
                     let name = names.and_then(|n| n.get(t)).and_then(Value::as_str)?;
-                    clip.morphs.iter().position(|m| m.morph == name)
+                    clip.morphs.iter().position(|m| &*m.morph == name)
                 })
                 .collect();
             if map.iter().any(Option::is_some) {

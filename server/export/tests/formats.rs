@@ -325,7 +325,7 @@ fn gltf_animation_has_rotation_and_weight_channels_and_validates() {
             gltf::animation::util::ReadOutputs::Rotations(r) => {
                 let values: Vec<[f32; 4]> = r.into_f32().collect();
                 let name = node.name().unwrap().to_string();
-                let b = clip.bones.iter().position(|t| t.bone == name).unwrap();
+                let b = clip.bones.iter().position(|t| *t.bone == *name).unwrap();
                 let want = clip.sample(times[10]).rotations[b];
                 assert!(
                     Quat::from_array(values[10]).angle_between(want) < 1e-5,
@@ -376,7 +376,7 @@ fn gltf_animation_has_rotation_and_weight_channels_and_validates() {
 fn a_clip_that_names_nothing_in_the_glb_is_an_error() {
     let mut c = clip();
     for b in &mut c.bones {
-        b.bone = format!("X{}", b.bone);
+        b.bone = format!("X{}", b.bone).into();
     }
     c.morphs.clear();
     assert!(to_gltf_with_animation(&avatar_glb(), &c, 25.0).is_err());

@@ -167,14 +167,14 @@ impl RenderModel {
         for track in &clip.bones {
             let node = self.node_index(&track.bone);
             if node.is_none() {
-                binding.unmatched_bones.push(track.bone.clone());
+                binding.unmatched_bones.push(track.bone.to_string());
             }
             binding.bone_nodes.push(node);
         }
         for track in &clip.morphs {
-            let slot = self.morph_names.iter().position(|m| *m == track.morph);
+            let slot = self.morph_names.iter().position(|m| **m == *track.morph);
             if slot.is_none() {
-                binding.unmatched_morphs.push(track.morph.clone());
+                binding.unmatched_morphs.push(track.morph.to_string());
             }
             binding.morph_slots.push(slot);
         }

@@ -250,7 +250,7 @@ pub fn synthesize(
 pub fn zero_morphs(ids: &[String]) -> Vec<signcast_clip::MorphTrack> {
     ids.iter()
         .map(|m| signcast_clip::MorphTrack {
-            morph: m.clone(),
+            morph: m.as_str().into(),
             weight: signcast_clip::Curve::constant(0.0),
         })
         .collect()

@@ -65,7 +65,8 @@ pub struct Arm {
 /// Skeleton, sites and arms, in metres.
 #[derive(Debug, Clone)]
 pub struct Skeleton {
-    pub names: Vec<String>,
+    /// Shared with every clip's bone tracks (a clone is a reference count).
+    pub names: Vec<std::sync::Arc<str>>,
     pub parents: Vec<Option<usize>>,
     /// Constant local offsets (metres, CAS `trans`).
     pub offsets: Vec<Vec3>,
@@ -90,14 +91,15 @@ impl Skeleton {
     /// Builds the synthesis skeleton from an avatar's `asd.xml`.
     pub fn from_asd(asd: &Asd) -> Result<Skeleton, SynthError> {
         let s = asd.scale;
-        let names: Vec<String> = asd.joints.iter().map(|j| j.name.clone()).collect();
+        let names: Vec<std::sync::Arc<str>> =
+            asd.joints.iter().map(|j| j.name.as_str().into()).collect();
         let parents: Vec<Option<usize>> = asd.joints.iter().map(|j| j.parent).collect();
         let offsets: Vec<Vec3> = asd.joints.iter().map(|j| j.position * s).collect();
         let bind: Vec<Quat> = asd.joints.iter().map(|j| j.rotation.normalize()).collect();
         let index: HashMap<String, usize> = names
             .iter()
             .enumerate()
-            .map(|(i, n)| (n.clone(), i))
+            .map(|(i, n)| (n.to_string(), i))
             .collect();
         let sites: HashMap<String, (usize, Vec3)> = asd
             .sites

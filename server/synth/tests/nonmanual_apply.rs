@@ -92,7 +92,7 @@ fn clip(spans: &[(f32, f32)]) -> Clip {
 fn weight(clip: &Clip, id: &str, t: f32) -> f32 {
     clip.morphs
         .iter()
-        .find(|m| m.morph == id)
+        .find(|m| &*m.morph == id)
         .unwrap()
         .weight
         .sample(t)
@@ -108,7 +108,7 @@ fn mouth_picture_plays_its_phonemes_in_sequence_and_lengthens_the_sign() {
     let report = apply_with(&mut c, &doc, &defs, None, &NmSettings::default(), &[]);
     assert!(report.warnings.is_empty(), "{:?}", report.warnings);
     // Channels in order of first appearance in the definitions.
-    let ids: Vec<&str> = c.morphs.iter().map(|m| m.morph.as_str()).collect();
+    let ids: Vec<&str> = c.morphs.iter().map(|m| &*m.morph).collect();
     assert_eq!(ids, ["mbp", "aaa", "lbru", "rbru"]);
     // m: attack ends at the posture, peak 0.7, released over m while a: attacks.
     assert!((weight(&c, "mbp", POSTURE) - 0.7).abs() < 1e-3);

@@ -214,7 +214,7 @@ fn conform(clip: Clip, avatar: &AvatarEntry) -> Clip {
     let mut take_bone = |name: &str| {
         bones
             .iter_mut()
-            .find(|b| b.as_ref().is_some_and(|b| b.bone == name))
+            .find(|b| b.as_ref().is_some_and(|b| &*b.bone == name))
             .and_then(Option::take)
     };
     let bone_tracks = avatar
@@ -222,7 +222,7 @@ fn conform(clip: Clip, avatar: &AvatarEntry) -> Clip {
         .iter()
         .map(|b| {
             take_bone(&b.name).unwrap_or_else(|| BoneTrack {
-                bone: b.name.clone(),
+                bone: b.name.as_str().into(),
                 rest_translation: b.rest_translation.into(),
                 rotation: Curve::constant(Quat::from_array(b.rest_rotation).normalize()),
             })
@@ -235,10 +235,10 @@ fn conform(clip: Clip, avatar: &AvatarEntry) -> Clip {
         .map(|m| {
             morphs
                 .iter_mut()
-                .find(|t| t.as_ref().is_some_and(|t| &t.morph == m))
+                .find(|t| t.as_ref().is_some_and(|t| *t.morph == **m))
                 .and_then(Option::take)
                 .unwrap_or_else(|| MorphTrack {
-                    morph: m.clone(),
+                    morph: m.as_str().into(),
                     weight: Curve::constant(0.0),
                 })
         })

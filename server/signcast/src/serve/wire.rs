@@ -192,8 +192,13 @@ impl Plan {
             avatar: avatar.to_string(),
             fps: self.fps,
             duration: self.clip.duration,
-            bones: self.clip.bones.iter().map(|b| b.bone.clone()).collect(),
-            morphs: self.clip.morphs.iter().map(|m| m.morph.clone()).collect(),
+            bones: self.clip.bones.iter().map(|b| b.bone.to_string()).collect(),
+            morphs: self
+                .clip
+                .morphs
+                .iter()
+                .map(|m| m.morph.to_string())
+                .collect(),
             moving_bones: indices(&self.moving_bones),
             moving_morphs: indices(&self.moving_morphs),
             signs: spans(&self.clip),
@@ -209,8 +214,8 @@ impl Plan {
 pub fn header(avatar: &str, clip: &Clip, fps: f32, speed: f32, mode: v1::Mode) -> v1::StreamHeader {
     v1::StreamHeader {
         avatar: avatar.to_string(),
-        bones: clip.bones.iter().map(|b| b.bone.clone()).collect(),
-        morphs: clip.morphs.iter().map(|m| m.morph.clone()).collect(),
+        bones: clip.bones.iter().map(|b| b.bone.to_string()).collect(),
+        morphs: clip.morphs.iter().map(|m| m.morph.to_string()).collect(),
         fps,
         speed,
         mode: mode as i32,

@@ -110,7 +110,7 @@ pub struct NonmanualReport {
 pub struct NonmanualRig {
     pub defs: Nonmanuals,
     pub settings: NmSettings,
-    cas_ids: Vec<String>,
+    cas_ids: Vec<std::sync::Arc<str>>,
     mesh_warning: Option<String>,
 }
 
@@ -151,7 +151,11 @@ impl NonmanualRig {
             })
         });
         Self {
-            cas_ids: defs.cas_morph_ids(),
+            cas_ids: defs
+                .cas_morph_ids()
+                .iter()
+                .map(|s| s.as_str().into())
+                .collect(),
             defs,
             settings,
             mesh_warning,
@@ -429,7 +433,7 @@ fn cas_prefix(name: &str) -> &str {
 }
 
 /// One weight track per CAS morph channel: the sum of every envelope of that channel.
-fn morph_tracks(ids: &[String], envs: &[Envelope], times: &[f32]) -> Vec<MorphTrack> {
+fn morph_tracks(ids: &[std::sync::Arc<str>], envs: &[Envelope], times: &[f32]) -> Vec<MorphTrack> {
     // Each envelope's channel found once; the stable sort keeps a channel's envelopes in
     // their order, the order of the sum.
     let mut keyed: Vec<(usize, &Envelope)> = Vec::with_capacity(envs.len());
@@ -438,7 +442,7 @@ fn morph_tracks(ids: &[String], envs: &[Envelope], times: &[f32]) -> Vec<MorphTr
             .filter(|e| !is_pseudomorph(&e.name))
             .filter_map(|e| {
                 let p = cas_prefix(&e.name);
-                ids.iter().position(|id| id == p).map(|k| (k, e))
+                ids.iter().position(|id| &**id == p).map(|k| (k, e))
             }),
     );
     if keyed.is_empty() {
@@ -894,7 +898,7 @@ mod tests {
         assert_eq!(cas_prefix("toolongname"), "tool");
         assert_eq!(cas_prefix("ab"), "ab");
         assert_eq!(cas_prefix("äöüßx"), "äöüß");
-        let ids = vec!["tool".to_string(), "ab".to_string(), "none".to_string()];
+        let ids: Vec<std::sync::Arc<str>> = vec!["tool".into(), "ab".into(), "none".into()];
         let envs = vec![
             env("toolongname", 1.0, 0.1, 0.1, 0.1, 0.1),
             env("abc", 1.0, 0.1, 0.1, 0.1, 0.1),

@@ -227,8 +227,8 @@ pub fn apply_pseudomorphs(clip: &mut Clip, envs: &[&Envelope], times: &[f32]) {
     for (joint, parts) in &joints {
         let compensate = compensating_child(joint);
         for b in clip.bones.iter_mut() {
-            let post = b.bone == *joint;
-            let pre = compensate == Some(b.bone.as_str());
+            let post = &*b.bone == *joint;
+            let pre = compensate == Some(&*b.bone);
             if !post && !pre {
                 continue;
             }
@@ -469,8 +469,8 @@ mod tests {
         for (joint, parts) in &joints {
             let compensate = compensating_child(joint);
             for b in clip.bones.iter_mut() {
-                let post = b.bone == *joint;
-                let pre = compensate == Some(b.bone.as_str());
+                let post = &*b.bone == *joint;
+                let pre = compensate == Some(&*b.bone);
                 if !post && !pre {
                     continue;
                 }
