@@ -28,11 +28,7 @@ const MAX_WARP_PASSES: usize = 4;
 /// `key_rate` keys per second (at least 25), slowed where a wrist would exceed
 /// [`MAX_WRIST_SPEED`].
 pub fn build_clip(rig: &Rig, tl: &Timeline, key_rate: f32) -> Clip {
-    let key_rate = if key_rate.is_finite() {
-        key_rate.clamp(25.0, 1000.0)
-    } else {
-        25.0
-    };
+    let key_rate = clamp_rate(key_rate);
     let sk = &rig.sk;
     let n = sk.names.len();
     let dur = tl.duration.max(0.0);
@@ -96,6 +92,16 @@ pub fn build_clip(rig: &Rig, tl: &Timeline, key_rate: f32) -> Clip {
         morphs: Vec::new(),
         signs,
         duration: warp.forward(dur),
+    }
+}
+
+/// A key rate kept within 25–1000 keys per second (25 for a non-number): the manual and the
+/// nonmanual keys of a clip both follow the frame rate asked for, within these bounds.
+pub(crate) fn clamp_rate(rate: f32) -> f32 {
+    if rate.is_finite() {
+        rate.clamp(25.0, 1000.0)
+    } else {
+        25.0
     }
 }
 

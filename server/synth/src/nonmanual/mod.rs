@@ -35,7 +35,7 @@
 //! };
 //! let report = apply_with(&mut clip, &Document { signs: vec![sign] }, &defs, None, &NmSettings::default(), &[]);
 //! assert!(report.warnings.is_empty());
-//! assert_eq!(clip.morphs[0].morph, "lbru");
+//! assert_eq!(&*clip.morphs[0].morph, "lbru");
 //! assert!((clip.morphs[0].weight.sample(0.9) - 1.0).abs() < 1e-6, "held to the sign's end");
 //! ```
 
@@ -63,7 +63,10 @@ pub struct NmSettings {
     /// The same for a sign (or first part of a compound) that is only a posture: the hands
     /// get there in one targetted move (`targetted × STD_MOVE`).
     pub still_posture_time: f32,
-    /// Keys per second of the generated curves.
+    /// Keys per second of the generated curves (besides the envelopes' corners, keyed
+    /// exactly). Synthesis keys at the clip's frame rate, as the manual part does, so that
+    /// sampling at that rate reads a key at every frame: 4x the frame rate (the former 100 Hz)
+    /// gave the same frames for 4x the work.
     pub key_rate: f32,
 }
 
@@ -79,7 +82,7 @@ impl Default for NmSettings {
             },
             posture_time: 1.2 * k,
             still_posture_time: k,
-            key_rate: 100.0,
+            key_rate: 25.0,
         }
     }
 }
@@ -171,7 +174,19 @@ impl NonmanualRig {
         doc: &Document,
         failures: &[SignFailure],
     ) -> NonmanualReport {
-        apply_prepared(clip, doc, self, failures, false)
+        self.apply_at(clip, doc, failures, self.settings.key_rate)
+    }
+
+    /// [`NonmanualRig::apply`] keyed at `key_rate` keys per second (synthesis passes the
+    /// clip's frame rate).
+    pub fn apply_at(
+        &self,
+        clip: &mut Clip,
+        doc: &Document,
+        failures: &[SignFailure],
+        key_rate: f32,
+    ) -> NonmanualReport {
+        apply_prepared(clip, doc, self, failures, false, key_rate)
     }
 }
 
@@ -189,7 +204,7 @@ pub fn apply(
         Some(&avatar.mesh_morph_names()),
         NmSettings::from_config(&avatar.config),
     );
-    let report = apply_prepared(clip, doc, &rig, failures, true);
+    let report = apply_prepared(clip, doc, &rig, failures, true, rig.settings.key_rate);
     for w in &report.warnings {
         tracing::warn!("{}: {w}", avatar.name);
     }
@@ -207,7 +222,7 @@ pub fn apply_with(
     failures: &[SignFailure],
 ) -> NonmanualReport {
     let prepared = NonmanualRig::from_parts(defs.clone(), mesh_morphs, settings.clone());
-    apply_prepared(clip, doc, &prepared, failures, true)
+    apply_prepared(clip, doc, &prepared, failures, true, settings.key_rate)
 }
 
 fn apply_prepared(
@@ -216,6 +231,7 @@ fn apply_prepared(
     rig: &NonmanualRig,
     failures: &[SignFailure],
     mesh_warning: bool,
+    key_rate: f32,
 ) -> NonmanualReport {
     let (defs, settings) = (&rig.defs, &rig.settings);
     let mut report = NonmanualReport::default();
@@ -325,7 +341,7 @@ fn apply_prepared(
     let times = if all.is_empty() {
         Vec::new()
     } else {
-        key_times(clip.duration, settings.key_rate, &all)
+        key_times(clip.duration, key_rate, &all)
     };
     clip.morphs = morph_tracks(&rig.cas_ids, &all, &times);
     if let Some(w) = rig.mesh_warning.as_ref().filter(|_| mesh_warning) {
@@ -375,11 +391,7 @@ fn key_times(duration: f32, rate: f32, envs: &[Envelope]) -> Vec<f32> {
     } else {
         0.0
     };
-    let rate = if rate.is_finite() && rate > 1.0 {
-        rate
-    } else {
-        100.0
-    };
+    let rate = crate::keying::clamp_rate(rate);
     let keep = |x: &f32| x.is_finite() && *x >= 0.0 && *x <= d;
     let mut extra: Vec<f32> = Vec::with_capacity(envs.len() * 6);
     for e in envs {
@@ -724,11 +736,7 @@ mod tests {
         } else {
             0.0
         };
-        let rate = if rate.is_finite() && rate > 1.0 {
-            rate
-        } else {
-            100.0
-        };
+        let rate = crate::keying::clamp_rate(rate);
         let n = (d * rate).ceil() as usize;
         let mut t: Vec<f32> = (0..=n).map(|i| (i as f32 / rate).min(d)).collect();
         for e in envs {
@@ -914,5 +922,39 @@ mod tests {
             "abc is not ab"
         );
         assert_eq!(tracks[2].weight, Curve::constant(0.0));
+    }
+
+    /// Keyed at the frame rate, the morph weights sampled at that rate are the envelopes'
+    /// sums at every frame (within the 1e-4 of dropping a key its neighbours interpolate),
+    /// whatever the rate; keyed at a lower rate they are not (at 10 keys per second the
+    /// check fails by ~1e-3 in an attack).
+    #[test]
+    fn morph_weights_keyed_at_the_frame_rate_are_exact_at_every_frame() {
+        let envs = vec![
+            env("ab", 1.0, 0.13, 0.21, 0.3, 0.17),
+            env("ab", 0.5, 0.4, 0.1, 0.2, 0.37),
+        ];
+        let refs: Vec<&Envelope> = envs.iter().collect();
+        let ids: Vec<std::sync::Arc<str>> = vec!["ab".into()];
+        for fps in [25.0_f32, 30.0, 60.0] {
+            let times = key_times(1.5, fps, &envs);
+            let tracks = morph_tracks(&ids, &envs, &times);
+            let frames = (1.5 * fps) as usize;
+            let mut moving = 0;
+            for i in 0..=frames {
+                let t = i as f32 / fps;
+                let exact = envelope_sums(&refs, &[t]).get(0);
+                let got = tracks[0].weight.sample(t);
+                assert!(
+                    (got - exact).abs() < 2e-4,
+                    "{fps} fps, t {t}: {got} vs {exact}"
+                );
+                moving += usize::from(exact > 1e-3 && exact < 0.99);
+            }
+            assert!(
+                moving >= 5,
+                "the check covers attacks and releases ({moving} frames)"
+            );
+        }
     }
 }
