@@ -205,6 +205,17 @@ impl<'a, T: Interpolate> Playhead<'a, T> {
             }
             return Some(self.between(t));
         }
+        // Frames at the key rate land on the next key: one segment on, its first key read
+        // back (what `enter` finds, without the search).
+        let next = self.next + 1;
+        if t == self.until && next < self.times.len().min(self.values.len()) {
+            let a = self.values[self.next];
+            self.next = next;
+            self.start = t;
+            self.until = self.times[next];
+            self.held = a == self.values[next];
+            return Some(a);
+        }
         Some(self.enter(t))
     }
 
@@ -312,6 +323,27 @@ mod tests {
         }
         assert_eq!(head.step(2.0), Some(q.sample(2.0)), "the last key");
         assert_eq!(head.step(2.5), None, "held after the last key");
+    }
+
+    /// Keys at the frame rate, sampled at that rate: every step lands on a key (the short
+    /// way on) and reads it back exactly, held runs included, as random access does.
+    #[test]
+    fn playhead_on_every_key_reads_the_keys_back() {
+        let times: Vec<f32> = (0..40).map(|i| i as f32 / 25.0).collect();
+        let values: Vec<Quat> = (0..40)
+            .map(|i| Quat::from_rotation_y(((i / 3) % 5) as f32 * 0.3))
+            .collect();
+        let c = Curve::new(times.clone(), values.clone()).unwrap();
+        let (mut head, mut last) = Playhead::new(&c, 0.0);
+        assert_eq!(last, values[0]);
+        for (i, (&t, &key)) in times.iter().zip(&values).enumerate().skip(1) {
+            if let Some(v) = head.step(t) {
+                last = v;
+            }
+            assert_eq!(last, key, "frame {i}");
+            assert_eq!(last, c.sample(t), "frame {i}");
+        }
+        assert_eq!(head.step(2.0), None, "held after the last key");
     }
 
     #[test]
