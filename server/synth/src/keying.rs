@@ -1,5 +1,6 @@
 //! Keying: the hands' timelines sampled through arm IK into the clip's bone curves, one key
-//! per frame, and the clip slowed down where a wrist would move faster than a signer's can.
+//! per frame (the fingers' only where they change), and the clip slowed down where a wrist
+//! would move faster than a signer's can.
 //!
 //! The speed limit: the rule is no wrist step above 15 cm between frames at 25 fps
 //! (3.75 m/s). Animgen breaks it on about 6 % of the corpus — parallel parts whose moves add
@@ -33,15 +34,12 @@ pub fn build_clip(rig: &Rig, tl: &Timeline, key_rate: f32) -> Clip {
     let n = sk.names.len();
     let dur = tl.duration.max(0.0);
     // Only the arms are driven by the timelines: every other bone keeps its bind rotation
-    // (nonmanuals add theirs later), so only the arm bones are keyed.
+    // (nonmanuals add theirs later), so only the arm bones are keyed: the arm joints at every
+    // key, the fingers where they change ([`FingerKeys`]).
     let driven: Vec<usize> = sk
         .arms
         .iter()
-        .flat_map(|a| {
-            [a.clavicle, a.upper, a.lower, a.wrist]
-                .into_iter()
-                .chain(a.fingers.iter().copied())
-        })
+        .flat_map(|a| [a.clavicle, a.upper, a.lower, a.wrist])
         .filter(|&j| j < n)
         .collect();
     let mut warp = Warp::identity(dur, key_rate);
@@ -52,24 +50,37 @@ pub fn build_clip(rig: &Rig, tl: &Timeline, key_rate: f32) -> Clip {
         };
         // Keys before the first slowed cell show the same timeline times as before.
         let unchanged = warp.at[first];
-        keyed = key(rig, tl, &driven, &warp, key_rate, Some((&keyed, unchanged)));
+        keyed = key(rig, tl, &driven, &warp, key_rate, Some((keyed, unchanged)));
     }
 
-    let mut slot: Vec<Option<usize>> = vec![None; n];
+    let mut slot: Vec<Slot> = vec![Slot::Bind; n];
     for (k, &j) in driven.iter().enumerate() {
-        slot[j] = Some(k);
+        slot[j] = Slot::Dense(k);
     }
-    let Keyed { times, keys, .. } = keyed;
+    for (h, arm) in sk.arms.iter().enumerate() {
+        for (p, &j) in arm.fingers.iter().enumerate() {
+            if let Some(s) = slot.get_mut(j) {
+                *s = Slot::Finger(h, p);
+            }
+        }
+    }
+    let Keyed {
+        times,
+        keys,
+        fingers,
+        ..
+    } = keyed;
     let nt = times.len();
     let bones = (0..n)
         .map(|j| {
             let rotation = match slot[j] {
-                Some(k) => every_key(
+                Slot::Dense(k) => every_key(
                     &times,
                     keys.get(k * nt..(k + 1) * nt).unwrap_or(&[]),
                     sk.bind[j],
                 ),
-                None => Curve::constant(sk.bind[j]),
+                Slot::Finger(h, p) => fingers[h].curve(&times, p, sk.bind[j]),
+                Slot::Bind => Curve::constant(sk.bind[j]),
             };
             BoneTrack {
                 bone: sk.names[j].clone(),
@@ -105,14 +116,116 @@ pub(crate) fn clamp_rate(rate: f32) -> f32 {
     }
 }
 
-/// The keys of one pass: clip times, the timeline times they show, the driven bones' local
-/// rotations and both wrists' positions at each.
+/// Where a bone's keys are.
+#[derive(Debug, Clone, Copy)]
+enum Slot {
+    /// Not driven: the bind rotation throughout.
+    Bind,
+    /// Row `k` of the dense keys.
+    Dense(usize),
+    /// Finger `p` of hand `h`.
+    Finger(usize, usize),
+}
+
+/// The keys of one pass: clip times, the timeline times they show, the driven arm joints'
+/// local rotations and both wrists' positions at each, and each hand's finger keys.
 struct Keyed {
     times: Vec<f32>,
     source: Vec<f32>,
     /// Bone-major, `times.len()` keys per driven bone.
     keys: Vec<Quat>,
     wrists: Vec<[Vec3; 2]>,
+    fingers: [FingerKeys; 2],
+}
+
+/// One hand's finger rotations, a block of them at each key where any changed: most strokes
+/// keep their handshape, and a key that repeats the last block costs one comparison (not one
+/// key per finger joint, to be found equal again when the curves are made).
+#[derive(Debug, Clone)]
+struct FingerKeys {
+    /// Key index where each block starts; a block lasts until the next one starts.
+    starts: Vec<usize>,
+    /// `per` rotations per block.
+    values: Vec<Quat>,
+    per: usize,
+    /// The rotations in force (the last block's, or the bind pose before the first).
+    current: Vec<Quat>,
+}
+
+impl FingerKeys {
+    fn new(bind: Vec<Quat>) -> Self {
+        Self {
+            starts: Vec::new(),
+            values: Vec::new(),
+            per: bind.len(),
+            current: bind,
+        }
+    }
+
+    /// The blocks before key `upto`, continued from there.
+    fn truncated(mut self, upto: usize) -> Self {
+        let keep = self.starts.partition_point(|&s| s < upto);
+        self.starts.truncate(keep);
+        self.values.truncate(keep * self.per);
+        if let Some(last) = self
+            .values
+            .get(self.values.len().saturating_sub(self.per)..)
+            && !last.is_empty()
+        {
+            self.current.copy_from_slice(last);
+        }
+        self
+    }
+
+    /// The hand's finger rotations at key `i` (a finger `pose` does not give keeps its last).
+    fn push(&mut self, i: usize, pose: &[Quat]) {
+        let m = pose.len().min(self.per);
+        if !self.starts.is_empty() && pose[..m] == self.current[..m] {
+            return;
+        }
+        self.current[..m].copy_from_slice(&pose[..m]);
+        self.starts.push(i);
+        self.values.extend_from_slice(&self.current);
+    }
+
+    /// The curve of finger `p`: what [`every_key`] makes of its key at every time.
+    fn curve(&self, times: &[f32], p: usize, fallback: Quat) -> Curve<Quat> {
+        let nt = times.len();
+        let per = self.per.max(1);
+        let blocks = self.starts.len().min(self.values.len() / per);
+        let value = |b: usize| self.values[b * per + p];
+        if p >= self.per || blocks == 0 || nt == 0 {
+            return Curve::constant(fallback);
+        }
+        let first = value(0);
+        if (1..blocks).all(|b| {
+            let q = value(b);
+            q == first || same_rotation(q, first, 1e-12)
+        }) {
+            return Curve::constant(first);
+        }
+        // A run of equal keys is keyed at its first and last time, as every_key keys it.
+        let mut kt = Vec::with_capacity(2 * blocks);
+        let mut kv = Vec::with_capacity(2 * blocks);
+        let mut b = 0;
+        while b < blocks {
+            let q = value(b);
+            let mut e = b + 1;
+            while e < blocks && value(e) == q {
+                e += 1;
+            }
+            let from = self.starts[b];
+            let to = self.starts.get(e).map_or(nt, |&s| s) - 1;
+            kt.push(times[from.min(nt - 1)]);
+            kv.push(q);
+            if to > from {
+                kt.push(times[to.min(nt - 1)]);
+                kv.push(q);
+            }
+            b = e;
+        }
+        Curve::new(kt, kv).unwrap_or_else(|_| Curve::constant(first))
+    }
 }
 
 /// Keys every driven bone at `key_rate` through `warp`. With `earlier` (the keys of a previous
@@ -124,7 +237,7 @@ fn key(
     driven: &[usize],
     warp: &Warp,
     key_rate: f32,
-    earlier: Option<(&Keyed, f32)>,
+    earlier: Option<(Keyed, f32)>,
 ) -> Keyed {
     let sk = &rig.sk;
     let total = warp.forward(tl.duration.max(0.0));
@@ -139,6 +252,10 @@ fn key(
     let mut keys: Vec<Quat> = vec![Quat::IDENTITY; nt * driven.len()];
     let mut wrists = Vec::with_capacity(nt);
     let mut reused = 0;
+    let mut fingers = sk
+        .arms
+        .each_ref()
+        .map(|a| FingerKeys::new(a.fingers.iter().map(|&j| sk.bind[j]).collect()));
     if let Some((old, before)) = earlier {
         let ont = old.times.len();
         reused = times
@@ -151,6 +268,9 @@ fn key(
             keys[k * nt..k * nt + reused].copy_from_slice(&old.keys[k * ont..k * ont + reused]);
         }
         wrists.extend_from_slice(&old.wrists[..reused]);
+        if reused > 0 {
+            fingers = old.fingers.map(|f| f.truncated(reused));
+        }
     }
     let mut local = sk.bind.clone();
     let mut poses = [rig.wait[0].clone(), rig.wait[1].clone()];
@@ -168,9 +288,7 @@ fn key(
             local[arm.upper] = ap.upper;
             local[arm.lower] = ap.lower;
             local[arm.wrist] = ap.wrist;
-            for (&j, &q) in arm.fingers.iter().zip(&pose.fingers) {
-                local[j] = q;
-            }
+            fingers[h].push(i, &pose.fingers);
             at[h] = pose.wrist;
         }
         for (k, &j) in driven.iter().enumerate() {
@@ -183,6 +301,7 @@ fn key(
         source,
         keys,
         wrists,
+        fingers,
     }
 }
 
@@ -387,6 +506,50 @@ mod tests {
     use crate::posture::HandPose;
     use crate::timing::Profile;
     use crate::{Rig, Settings};
+
+    /// The finger blocks give each finger the curve that keying it at every key gives
+    /// ([`every_key`] over the dense keys): held runs across blocks where only other fingers
+    /// changed, a pose shorter than the hand (fingers keep their last value), still fingers.
+    #[test]
+    fn finger_blocks_make_the_curves_of_keying_every_key() {
+        let mut r = crate::nonmanual::tests::Lcg(11);
+        let bind = vec![
+            Quat::from_rotation_x(0.2),
+            Quat::IDENTITY,
+            Quat::from_rotation_z(-0.4),
+        ];
+        for case in 0..40 {
+            let nt = 1 + case % 17;
+            let times: Vec<f32> = (0..nt).map(|i| i as f32 / 25.0).collect();
+            let mut blocks = FingerKeys::new(bind.clone());
+            let mut dense: Vec<Vec<Quat>> = vec![Vec::new(); bind.len()];
+            let mut now = bind.clone();
+            for i in 0..nt {
+                // Few distinct values, so that runs and repeats are common; finger 2 never
+                // moves in even cases.
+                let pose: Vec<Quat> = (0..bind.len())
+                    .map(|p| match (p, case % 2, (r.next() * 3.0) as i32) {
+                        (2, 0, _) => bind[2],
+                        (_, _, 0) => now[p],
+                        (_, _, k) => Quat::from_rotation_y(k as f32 * 0.3 + p as f32),
+                    })
+                    .collect();
+                let given = if r.next() < 0.2 { 1 } else { pose.len() };
+                now[..given].copy_from_slice(&pose[..given]);
+                blocks.push(i, &pose[..given]);
+                for (p, d) in dense.iter_mut().enumerate() {
+                    d.push(now[p]);
+                }
+            }
+            for (p, d) in dense.iter().enumerate() {
+                assert_eq!(
+                    blocks.curve(&times, p, bind[p]),
+                    every_key(&times, d, bind[p]),
+                    "case {case}, finger {p}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn warp_inverse_undoes_forward_and_slowed_cells_last_longer() {

@@ -725,7 +725,7 @@ fn compress_sums(times: &[f32], sums: &Sums) -> Curve<f32> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use signcast_avatar::nonmanuals::Anchor;
 
