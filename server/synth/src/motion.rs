@@ -1210,13 +1210,23 @@ impl Planner<'_> {
             }
         }
         let mut frames = crate::skeleton::FramesIn::new(self.sk, &local, arm.wrist);
-        // (rot * p) · dir is p · (rot⁻¹ dir): one rotation, not one per site.
-        let dir_local = rot.inverse() * dir;
+        // A site at `off` in a joint's frame (r, t) projects to t · d + off · (r⁻¹ d), d the
+        // direction in the wrist frame: one rotation per joint, a dot product per site.
+        let dir_wrist = rot.inverse() * dir;
         self.sk
             .hand_sites(self.hand)
-            .iter()
-            .filter_map(|&(j, off)| frames.point(j, off))
-            .map(|p| p.dot(dir_local))
+            .chunk_by(|a, b| a.0 == b.0)
+            .filter_map(|group| {
+                let (r, t) = frames.frame(group.first()?.0)?;
+                let d = r.inverse() * dir_wrist;
+                let base = t.dot(dir_wrist);
+                Some(
+                    group
+                        .iter()
+                        .map(|&(_, off)| base + off.dot(d))
+                        .fold(f32::MIN, f32::max),
+                )
+            })
             .fold(0.0_f32, f32::max)
     }
 

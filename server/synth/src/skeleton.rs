@@ -118,11 +118,13 @@ impl Skeleton {
         };
         for hand in [Hand::Dominant, Hand::Nondominant] {
             let prefix = format!("H-{}", hand.letter());
-            sk.hand_sites[hand.index()] = sk
+            let mut sites: Vec<(usize, Vec3)> = sk
                 .site_names(&prefix)
                 .iter()
                 .filter_map(|n| sk.site(n))
                 .collect();
+            sites.sort_by_key(|&(j, _)| j);
+            sk.hand_sites[hand.index()] = sites;
         }
         let world = sk.world(&sk.bind);
         for hand in [Hand::Dominant, Hand::Nondominant] {
@@ -210,8 +212,8 @@ impl Skeleton {
         v
     }
 
-    /// The sites of `hand` (names starting `H-` and its letter) as (owner joint, offset), in
-    /// name order.
+    /// The sites of `hand` (names starting `H-` and its letter) as (owner joint, offset),
+    /// grouped by owner joint (in joint order, then name order).
     pub fn hand_sites(&self, hand: Hand) -> &[(usize, Vec3)] {
         &self.hand_sites[hand.index()]
     }
@@ -311,7 +313,9 @@ impl<'a> FramesIn<'a> {
         Some(t + r * p)
     }
 
-    fn frame(&mut self, j: usize) -> Option<(Quat, Vec3)> {
+    /// Rotation and origin of joint `j`'s frame in `root`'s; `None` when `j` is not below
+    /// `root`.
+    pub fn frame(&mut self, j: usize) -> Option<(Quat, Vec3)> {
         if j == self.root {
             return Some((Quat::IDENTITY, Vec3::ZERO));
         }
