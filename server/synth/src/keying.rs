@@ -191,38 +191,38 @@ impl FingerKeys {
     /// The curve of finger `p`: what [`every_key`] makes of its key at every time.
     fn curve(&self, times: &[f32], p: usize, fallback: Quat) -> Curve<Quat> {
         let nt = times.len();
-        let per = self.per.max(1);
-        let blocks = self.starts.len().min(self.values.len() / per);
-        let value = |b: usize| self.values[b * per + p];
-        if p >= self.per || blocks == 0 || nt == 0 {
+        if p >= self.per || self.starts.is_empty() || nt == 0 {
             return Curve::constant(fallback);
         }
-        let first = value(0);
-        if (1..blocks).all(|b| {
-            let q = value(b);
-            q == first || same_rotation(q, first, 1e-12)
-        }) {
+        let blocks = self.values.chunks_exact(self.per);
+        let first = self.values[p];
+        if blocks
+            .clone()
+            .all(|b| b[p] == first || same_rotation(b[p], first, 1e-12))
+        {
             return Curve::constant(first);
         }
         // A run of equal keys is keyed at its first and last time, as every_key keys it.
-        let mut kt = Vec::with_capacity(2 * blocks);
-        let mut kv = Vec::with_capacity(2 * blocks);
-        let mut b = 0;
-        while b < blocks {
-            let q = value(b);
-            let mut e = b + 1;
-            while e < blocks && value(e) == q {
-                e += 1;
+        let runs = 2 * self.starts.len();
+        let (mut kt, mut kv) = (Vec::with_capacity(runs), Vec::with_capacity(runs));
+        let (mut from, mut run) = (0, first);
+        for (&start, block) in self.starts.iter().zip(blocks).skip(1) {
+            let q = block[p];
+            if q != run {
+                kt.push(times[from]);
+                kv.push(run);
+                if start - 1 > from {
+                    kt.push(times[start - 1]);
+                    kv.push(run);
+                }
+                (from, run) = (start, q);
             }
-            let from = self.starts[b];
-            let to = self.starts.get(e).map_or(nt, |&s| s) - 1;
-            kt.push(times[from.min(nt - 1)]);
-            kv.push(q);
-            if to > from {
-                kt.push(times[to.min(nt - 1)]);
-                kv.push(q);
-            }
-            b = e;
+        }
+        kt.push(times[from]);
+        kv.push(run);
+        if nt - 1 > from {
+            kt.push(times[nt - 1]);
+            kv.push(run);
         }
         Curve::new(kt, kv).unwrap_or_else(|_| Curve::constant(first))
     }
