@@ -104,12 +104,19 @@ impl Prepared {
         let ud = (elbow - shoulder).normalize_or_zero();
         let fd = (wrist - elbow).normalize_or_zero();
         let mut n = ud.cross(fd);
-        if n.length() < 1e-4 {
+        // n = ud × fd is already perpendicular to both bones; only the straight-arm fallback
+        // (ud × perp) has to be made perpendicular to the forearm.
+        let straight = n.length() < 1e-4;
+        if straight {
             n = ud.cross(perp);
         }
         let n = n.normalize_or_zero();
         let upper_world = frame_rotation_prepared(&self.upper, ud, n);
-        let lower_world = frame_rotation_prepared(&self.lower, fd, n);
+        let lower_world = if straight {
+            frame_rotation_prepared(&self.lower, fd, (n - fd * n.dot(fd)).normalize_or_zero())
+        } else {
+            frame_rotation_prepared(&self.lower, fd, n)
+        };
         ArmPose {
             upper: (clavicle_rot.inverse() * upper_world).normalize(),
             lower: (upper_world.inverse() * lower_world).normalize(),
@@ -130,11 +137,11 @@ fn arm_axis(sk: &Skeleton, child: usize) -> Vec3 {
 }
 
 /// The rotation taking the local pair (axis, hinge) of `local` to the world pair
-/// (axis_w, hinge_w).
+/// (axis_w, hinge_w), both unit and perpendicular. Not normalised: [`Prepared::solve`]
+/// normalises what it makes of it.
 fn frame_rotation_prepared(local: &Frame, axis_w: Vec3, hinge_w: Vec3) -> Quat {
-    let hw = (hinge_w - axis_w * hinge_w.dot(axis_w)).normalize_or_zero();
-    let world = Mat3::from_cols(axis_w, hw, axis_w.cross(hw));
-    Quat::from_mat3(&(world * local.local_t)).normalize()
+    let world = Mat3::from_cols(axis_w, hinge_w, axis_w.cross(hinge_w));
+    Quat::from_mat3(&(world * local.local_t))
 }
 
 /// The wrist position an arm pose gives (forward kinematics of the driven chain).
