@@ -153,10 +153,12 @@ struct FingerKeys {
 }
 
 impl FingerKeys {
-    fn new(bind: Vec<Quat>) -> Self {
+    /// Room for `keys` blocks: at most one per key, and growing block by block would copy
+    /// the values again at each doubling.
+    fn new(bind: Vec<Quat>, keys: usize) -> Self {
         Self {
-            starts: Vec::new(),
-            values: Vec::new(),
+            starts: Vec::with_capacity(keys),
+            values: Vec::with_capacity(keys * bind.len()),
             per: bind.len(),
             current: bind,
         }
@@ -255,7 +257,7 @@ fn key(
     let mut fingers = sk
         .arms
         .each_ref()
-        .map(|a| FingerKeys::new(a.fingers.iter().map(|&j| sk.bind[j]).collect()));
+        .map(|a| FingerKeys::new(a.fingers.iter().map(|&j| sk.bind[j]).collect(), nt));
     if let Some((old, before)) = earlier {
         let ont = old.times.len();
         reused = times
@@ -521,7 +523,7 @@ mod tests {
         for case in 0..40 {
             let nt = 1 + case % 17;
             let times: Vec<f32> = (0..nt).map(|i| i as f32 / 25.0).collect();
-            let mut blocks = FingerKeys::new(bind.clone());
+            let mut blocks = FingerKeys::new(bind.clone(), nt);
             let mut dense: Vec<Vec<Quat>> = vec![Vec::new(); bind.len()];
             let mut now = bind.clone();
             for i in 0..nt {
