@@ -210,6 +210,7 @@ impl<'a> Frames<'a> {
         if whole {
             pose.rotations.clear();
             self.bone_heads.clear();
+            self.bone_heads.reserve(bones.len());
             for (i, b) in bones.iter().enumerate() {
                 pose.rotations
                     .push(start(&b.rotation, t, i, &mut self.bone_heads));

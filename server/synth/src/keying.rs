@@ -335,6 +335,7 @@ impl Warp {
 
     fn integrate(&mut self) {
         self.at.clear();
+        self.at.reserve(self.rate.len() + 1);
         self.at.push(0.0);
         let mut acc = 0.0;
         for (i, r) in self.rate.iter().enumerate() {
