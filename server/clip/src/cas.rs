@@ -64,7 +64,7 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
     // of its part before the rotation, and the rotation it was written for: most bones do not
     // move in a frame, so their text is reused instead of formatted again; a moving bone's is
     // rewritten in place after its head, allocating nothing.
-    let mut written: Vec<(Option<[u32; 4]>, usize, Vec<u8>)> = clip
+    let mut written: Vec<(Option<[u32; 4]>, usize, Vec<u8>, Element)> = clip
         .bones
         .iter()
         .map(|b| {
@@ -79,7 +79,7 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
                 push_fixed5(&mut h, v);
             }
             h.extend_from_slice(b"],\"rot\":[");
-            (None, h.len(), h)
+            (None, h.len(), h, Element::default())
         })
         .collect();
 
@@ -144,7 +144,7 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
                 }
             }
             buf.extend_from_slice(b"],\"bones\":[");
-            for (i, (q, (last, head_len, text))) in
+            for (i, (q, (last, head_len, text, element))) in
                 pose.rotations.iter().zip(&mut written).enumerate()
             {
                 if i > 0 {
@@ -161,8 +161,9 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
                     }
                     text.extend_from_slice(b"]}");
                     *last = Some(bits);
+                    *element = Element::new(text);
                 }
-                buf.extend_from_slice(text);
+                element.push_to(&mut buf, text);
             }
             buf.extend_from_slice(b"]}");
             frame_index += 1;
@@ -193,15 +194,25 @@ fn cut4(name: &str) -> &str {
 }
 
 fn round5(v: f32) -> i64 {
-    if v.is_finite() {
-        (v as f64 * 1e5).round() as i64
+    if !v.is_finite() {
+        return 0;
+    }
+    let x = v as f64 * 1e5;
+    // An f32 times 1e5 has at most 41 significant bits, so below 2^52 adding one half is
+    // exact and truncating |x| + 0.5 rounds half away from zero: `f64::round` without its
+    // libm call (baseline x86-64 has no rounding instruction), in the hot loop of CAS output.
+    let a = x.abs();
+    if a < 4_503_599_627_370_496.0 {
+        let r = (a + 0.5) as i64;
+        if x < 0.0 { -r } else { r }
     } else {
-        0
+        x.round() as i64
     }
 }
 
 /// `v` rounded to 5 decimals, shortest form ("0.70733", "1.0", "-0.5"), without going through
-/// float formatting: the hot loop of CAS output. Made in a stack buffer, appended once.
+/// float formatting: the hot loop of CAS output. Made in a stack buffer, appended once; the
+/// decimals by constant divisions (multiplications), not a loop over a varying divisor.
 fn push_fixed5(out: &mut Vec<u8>, v: f32) {
     let n = round5(v);
     let a = n.unsigned_abs();
@@ -227,21 +238,66 @@ fn push_fixed5(out: &mut Vec<u8>, v: f32) {
     }
     b[len] = b'.';
     len += 1;
-    let mut frac = a % 100_000;
-    if frac == 0 {
-        b[len] = b'0';
-        len += 1;
-    } else {
-        // Five decimals, trailing zeros dropped.
-        let mut scale = 10_000;
-        while frac > 0 {
-            b[len] = b'0' + (frac / scale) as u8;
-            len += 1;
-            frac %= scale;
-            scale /= 10;
+    // Below 100 000: fits u32, whose constant divisions are cheapest.
+    let f = (a % 100_000) as u32;
+    let digits = [
+        f / 10_000,
+        f / 1_000 % 10,
+        f / 100 % 10,
+        f / 10 % 10,
+        f % 10,
+    ];
+    // Five decimals, trailing zeros dropped (one zero kept: "1.0").
+    let keep = digits.iter().rposition(|&d| d != 0).map_or(1, |k| k + 1);
+    for (slot, d) in b[len..len + keep].iter_mut().zip(digits) {
+        *slot = b'0' + d as u8;
+    }
+    len += keep;
+    out.extend_from_slice(&b[..len]);
+}
+
+/// A bone's element text (about 100 bytes) in a fixed-size buffer: appending it every frame
+/// is then a copy of known size, a few vector moves, rather than a `memmove` call per bone
+/// per frame (a fifth of CAS writing); a longer text is appended from its Vec.
+#[derive(Clone, Copy)]
+struct Element {
+    bytes: [u8; Element::SIZE],
+    /// `None`: the text does not fit.
+    len: Option<usize>,
+}
+
+impl Default for Element {
+    fn default() -> Self {
+        Self {
+            bytes: [0; Element::SIZE],
+            len: None,
         }
     }
-    out.extend_from_slice(&b[..len]);
+}
+
+impl Element {
+    const SIZE: usize = 128;
+
+    fn new(text: &[u8]) -> Self {
+        let mut e = Self::default();
+        if let Some(head) = e.bytes.get_mut(..text.len()) {
+            head.copy_from_slice(text);
+            e.len = Some(text.len());
+        }
+        e
+    }
+
+    /// Appends the element (`text`, the same bytes, when they did not fit).
+    fn push_to(&self, out: &mut Vec<u8>, text: &[u8]) {
+        match self.len {
+            Some(len) => {
+                let at = out.len();
+                out.extend_from_slice(&self.bytes);
+                out.truncate(at + len);
+            }
+            None => out.extend_from_slice(text),
+        }
+    }
 }
 
 /// An unsigned integer's decimal digits.
@@ -303,6 +359,38 @@ mod tests {
             let mut s = Vec::new();
             push_fixed5(&mut s, v);
             assert_eq!(String::from_utf8(s).unwrap(), want, "{v}");
+        }
+    }
+
+    /// Over a spread of values (both signs, tiny to huge, halves exactly between two
+    /// outputs): `round5` is `f64::round` of v × 1e5, and the text is that integer / 1e5 in
+    /// its shortest form — the digits read back exactly, no trailing zero but the one of "x.0".
+    #[test]
+    fn fixed5_is_the_rounded_value_in_shortest_form() {
+        let mut bits: u32 = 0x1234_5678;
+        let mut values: Vec<f32> = vec![0.5e-5, -0.5e-5, 1.5e-5, 2.5e-5, 0.000_125, 99_999.99];
+        for _ in 0..20_000 {
+            bits = bits.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            let v = f32::from_bits(bits);
+            if v.is_finite() && v.abs() < 1e13 {
+                values.push(v);
+                values.push(v / 1e8);
+            }
+        }
+        for v in values {
+            let n = round5(v);
+            assert_eq!(n, (v as f64 * 1e5).round() as i64, "{v}");
+            let mut s = Vec::new();
+            push_fixed5(&mut s, v);
+            let text = String::from_utf8(s).unwrap();
+            let (int, dec) = text.trim_start_matches('-').split_once('.').unwrap();
+            assert!(
+                (1..=5).contains(&dec.len()) && (dec == "0" || !dec.ends_with('0')),
+                "{v}: {text}"
+            );
+            let back: i64 = format!("{int}{dec:0<5}").parse().unwrap();
+            assert_eq!(back, n.abs(), "{v}: {text}");
+            assert_eq!(text.starts_with('-'), n < 0, "{v}: {text}");
         }
     }
 
