@@ -64,7 +64,7 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
     // of its part before the rotation, and the rotation it was written for: most bones do not
     // move in a frame, so their text is reused instead of formatted again; a moving bone's is
     // rewritten in place after its head, allocating nothing.
-    let mut written: Vec<(Option<[u32; 4]>, usize, Vec<u8>, Element)> = clip
+    let mut written: Vec<BoneText> = clip
         .bones
         .iter()
         .map(|b| {
@@ -79,7 +79,12 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
                 push_fixed5(&mut h, v);
             }
             h.extend_from_slice(b"],\"rot\":[");
-            (None, h.len(), h, Element::default())
+            BoneText {
+                rot_bits: None,
+                head_len: h.len(),
+                text: h,
+                element: Element::default(),
+            }
         })
         .collect();
 
@@ -144,26 +149,24 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
                 }
             }
             buf.extend_from_slice(b"],\"bones\":[");
-            for (i, (q, (last, head_len, text, element))) in
-                pose.rotations.iter().zip(&mut written).enumerate()
-            {
+            for (i, (q, w)) in pose.rotations.iter().zip(&mut written).enumerate() {
                 if i > 0 {
                     buf.push(b',');
                 }
                 let bits = [q.x, q.y, q.z, q.w].map(f32::to_bits);
-                if *last != Some(bits) {
-                    text.truncate(*head_len);
+                if w.rot_bits != Some(bits) {
+                    w.text.truncate(w.head_len);
                     for (k, v) in [q.x, q.y, q.z, q.w].into_iter().enumerate() {
                         if k > 0 {
-                            text.push(b',');
+                            w.text.push(b',');
                         }
-                        push_fixed5(text, v);
+                        push_fixed5(&mut w.text, v);
                     }
-                    text.extend_from_slice(b"]}");
-                    *last = Some(bits);
-                    *element = Element::new(text);
+                    w.text.extend_from_slice(b"]}");
+                    w.rot_bits = Some(bits);
+                    w.element = Element::new(&w.text);
                 }
-                element.push_to(&mut buf, text);
+                w.element.push_to(&mut buf, &w.text);
             }
             buf.extend_from_slice(b"]}");
             frame_index += 1;
@@ -254,6 +257,15 @@ fn push_fixed5(out: &mut Vec<u8>, v: f32) {
     }
     len += keep;
     out.extend_from_slice(&b[..len]);
+}
+
+/// A bone's element as last written: its text, the length of the part before the rotation,
+/// and the rotation it was written for (bits).
+struct BoneText {
+    rot_bits: Option<[u32; 4]>,
+    head_len: usize,
+    text: Vec<u8>,
+    element: Element,
 }
 
 /// A bone's element text (about 100 bytes) in a fixed-size buffer: appending it every frame
