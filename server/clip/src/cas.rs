@@ -50,6 +50,29 @@ pub fn from_json(text: &str) -> Result<Vec<CasSign>, serde_json::Error> {
 
 /// Write `clip` sampled at `fps` as CAS JSON.
 pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
+    let mut buf: Vec<u8> = Vec::with_capacity(64 * 1024);
+    format(clip, fps, &mut buf, |buf| {
+        out.write_all(buf)?;
+        buf.clear();
+        Ok(())
+    })?;
+    out.write_all(&buf)
+}
+
+/// [`write`] appending to `out` directly (no staging buffer to copy the text through: a CAS
+/// document is about 6 KB per frame).
+pub fn write_vec(clip: &Clip, fps: f32, out: &mut Vec<u8>) {
+    // Appending to a Vec cannot fail.
+    let _ = format(clip, fps, out, |_| Ok(()));
+}
+
+/// Formats the document into `buf`, calling `flush` on it whenever it holds more than 60 KB.
+fn format(
+    clip: &Clip,
+    fps: f32,
+    buf: &mut Vec<u8>,
+    mut flush: impl FnMut(&mut Vec<u8>) -> io::Result<()>,
+) -> io::Result<()> {
     let fps = if fps.is_finite() && fps > 0.0 {
         fps
     } else {
@@ -58,7 +81,6 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
     let count = clip.frame_count(fps);
     let mut frames = clip.frames(fps);
     let mut pose = Pose::default();
-    let mut buf: Vec<u8> = Vec::with_capacity(64 * 1024);
     let names: Vec<&str> = clip.morphs.iter().map(|m| cut4(&m.morph)).collect();
     // Each bone's element as last written (`{"id4cc":"…","trans":[…],"rot":[…]}`), the length
     // of its part before the rotation, and the rotation it was written for: most bones do not
@@ -114,11 +136,11 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
             buf.push(b',');
         }
         buf.extend_from_slice(b"{\"signIndex\":");
-        push_u64(&mut buf, sign as u64);
+        push_u64(buf, sign as u64);
         buf.extend_from_slice(b",\"gloss\":");
-        serde_json::to_writer(&mut buf, gloss).map_err(io::Error::other)?;
+        serde_json::to_writer(&mut *buf, gloss).map_err(io::Error::other)?;
         buf.extend_from_slice(b",\"baseFrameIndex\":");
-        push_u64(&mut buf, first as u64);
+        push_u64(buf, first as u64);
         buf.extend_from_slice(b",\"frames\":[\n");
         while frame_index < end {
             let Some((index, _)) = frames.next_into(&mut pose) else {
@@ -130,9 +152,9 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
             let time_ms = (index as f64 * 1000.0 / fps as f64).round() as i64;
             let next_ms = ((index + 1) as f64 * 1000.0 / fps as f64).round() as i64;
             buf.extend_from_slice(b"{\"time\":");
-            push_u64(&mut buf, time_ms.unsigned_abs());
+            push_u64(buf, time_ms.unsigned_abs());
             buf.extend_from_slice(b",\"duration\":");
-            push_u64(&mut buf, (next_ms - time_ms).unsigned_abs());
+            push_u64(buf, (next_ms - time_ms).unsigned_abs());
             buf.extend_from_slice(b",\"morphs\":[");
             let mut firstm = true;
             for (name, &w) in names.iter().zip(&pose.morph_weights) {
@@ -142,9 +164,9 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
                     }
                     firstm = false;
                     buf.extend_from_slice(b"{\"id4cc\":\"");
-                    push_json_escaped(&mut buf, name);
+                    push_json_escaped(buf, name);
                     buf.extend_from_slice(b"\",\"amount\":");
-                    push_fixed5(&mut buf, w);
+                    push_fixed5(buf, w);
                     buf.push(b'}');
                 }
             }
@@ -166,26 +188,24 @@ pub fn write<W: Write>(clip: &Clip, fps: f32, out: &mut W) -> io::Result<()> {
                     w.rot_bits = Some(bits);
                     w.element = Element::new(&w.text);
                 }
-                w.element.push_to(&mut buf, &w.text);
+                w.element.push_to(buf, &w.text);
             }
             buf.extend_from_slice(b"]}");
             frame_index += 1;
             if buf.len() > 60 * 1024 {
-                out.write_all(&buf)?;
-                buf.clear();
+                flush(buf)?;
             }
         }
         buf.extend_from_slice(b"]}");
     }
     buf.extend_from_slice(b"]\n");
-    out.write_all(&buf)
+    Ok(())
 }
 
 /// Write `clip` as CAS JSON into a string.
 pub fn to_json(clip: &Clip, fps: f32) -> String {
     let mut out = Vec::new();
-    // Writing to a Vec cannot fail.
-    let _ = write(clip, fps, &mut out);
+    write_vec(clip, fps, &mut out);
     String::from_utf8(out).unwrap_or_default()
 }
 
@@ -404,6 +424,67 @@ mod tests {
             assert_eq!(back, n.abs(), "{v}: {text}");
             assert_eq!(text.starts_with('-'), n < 0, "{v}: {text}");
         }
+    }
+
+    /// A writer that takes at most `chunk` bytes per call, to see every flush arrive.
+    struct Trickle {
+        out: Vec<u8>,
+        chunk: usize,
+        calls: usize,
+    }
+
+    impl Write for Trickle {
+        fn write(&mut self, b: &[u8]) -> io::Result<usize> {
+            let n = b.len().min(self.chunk);
+            self.out.extend_from_slice(&b[..n]);
+            self.calls += 1;
+            Ok(n)
+        }
+        fn flush(&mut self) -> io::Result<()> {
+            Ok(())
+        }
+    }
+
+    /// A clip long enough to flush the staging buffer many times gives the same bytes through
+    /// any writer as appended straight to a Vec.
+    #[test]
+    fn write_through_a_writer_equals_write_vec() {
+        let moving = |i: usize| BoneTrack {
+            bone: format!("B{i:03}").into(),
+            rest_translation: Vec3::new(0.01 * i as f32, 0.1, -0.2),
+            rotation: Curve::new(
+                vec![0.0, 20.0],
+                vec![Quat::IDENTITY, Quat::from_rotation_y(1.0 + i as f32)],
+            )
+            .unwrap(),
+        };
+        let clip = Clip {
+            bones: (0..40).map(moving).collect(),
+            morphs: Vec::new(),
+            signs: vec![SignSpan {
+                gloss: "long".into(),
+                start: 0.0,
+                end: 20.0,
+            }],
+            duration: 20.0,
+        };
+        let mut direct = Vec::new();
+        write_vec(&clip, 25.0, &mut direct);
+        assert!(direct.len() > 10 * 64 * 1024, "{} bytes", direct.len());
+        let mut w = Trickle {
+            out: Vec::new(),
+            chunk: 4096,
+            calls: 0,
+        };
+        write(&clip, 25.0, &mut w).unwrap();
+        assert!(w.calls > 100);
+        assert!(w.out == direct, "the two paths differ");
+        assert_eq!(
+            from_json(std::str::from_utf8(&direct).unwrap()).unwrap()[0]
+                .frames
+                .len(),
+            500
+        );
     }
 
     #[test]

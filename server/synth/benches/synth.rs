@@ -93,9 +93,8 @@ fn main() {
             let s = synthesize_with(&parsed.document, &rig, &options);
             failed += s.failures.len();
             buf.clear();
-            if signcast_clip::cas::write(&s.clip, 25.0, &mut buf).is_ok() {
-                bytes += buf.len();
-            }
+            signcast_clip::cas::write_vec(&s.clip, 25.0, &mut buf);
+            bytes += buf.len();
             frames += s.clip.frame_count(25.0);
             if pass == 0
                 && let Some(dir) = &out_dir

@@ -116,8 +116,7 @@ async fn animate(
     let bytes = tokio::task::spawn_blocking(move || -> Result<Vec<u8>, ApiError> {
         let mut out = Vec::new();
         if cas {
-            signcast_clip::cas::write(&clip.clip, fps, &mut out)
-                .map_err(|e| ApiError::internal(e.to_string()))?;
+            signcast_clip::cas::write_vec(&clip.clip, fps, &mut out);
         } else {
             let wire = Plan::new(clip, fps).to_proto(&name);
             serde_json::to_writer(&mut out, &wire)
