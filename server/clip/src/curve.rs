@@ -53,24 +53,29 @@ fn on_segment<T: Interpolate>(t0: f32, t1: f32, a: T, b: T, t: f32) -> T {
 #[derive(Debug, Clone)]
 pub struct Curve<T> {
     times: Vec<f32>,
+    /// Key values; empty for a constant curve, whose value is `first`.
     values: Vec<T>,
+    /// The first key's value, inline: a clip has many constant tracks, and they allocate
+    /// nothing.
+    first: T,
 }
 
 /// Equal keys (a constant curve equals a one-key curve at 0 with the same value).
 impl<T: Interpolate + PartialEq> PartialEq for Curve<T> {
     fn eq(&self, other: &Self) -> bool {
-        self.times() == other.times() && self.values == other.values
+        self.times() == other.times() && self.values() == other.values()
     }
 }
 
 impl<T: Interpolate> Curve<T> {
     /// A curve with one value for all time.
     pub fn constant(value: T) -> Self {
-        // No key times stored (a clip has many constant tracks; an empty Vec does not
-        // allocate): `times()` reads as the single key at 0.
+        // No key times or values stored (a clip has many constant tracks; an empty Vec does
+        // not allocate): `times()` reads as the single key at 0, `values()` as `first`.
         Self {
             times: Vec::new(),
-            values: vec![value],
+            values: Vec::new(),
+            first: value,
         }
     }
 
@@ -91,7 +96,12 @@ impl<T: Interpolate> Curve<T> {
         if let Some(index) = times.iter().position(|t| !t.is_finite()) {
             return Err(ClipError::KeyOrder { index });
         }
-        Ok(Self { times, values })
+        let first = values[0];
+        Ok(Self {
+            times,
+            values,
+            first,
+        })
     }
 
     /// Key times in seconds.
@@ -105,7 +115,11 @@ impl<T: Interpolate> Curve<T> {
 
     /// Key values, one per time.
     pub fn values(&self) -> &[T] {
-        &self.values
+        if self.values.is_empty() {
+            std::slice::from_ref(&self.first)
+        } else {
+            &self.values
+        }
     }
 
     /// True when the curve has a single key (it never changes).
@@ -126,7 +140,7 @@ impl<T: Interpolate> Curve<T> {
     pub fn sample_from(&self, t: f32, cursor: &mut usize) -> T {
         let n = self.times.len();
         if n <= 1 {
-            return self.values[0];
+            return self.first;
         }
         let mut next = (*cursor).min(n);
         if next > 0 && self.times[next - 1] > t {
@@ -144,10 +158,10 @@ impl<T: Interpolate> Curve<T> {
     #[inline]
     fn between(&self, next: usize, t: f32) -> T {
         if next == 0 {
-            return self.values[0];
+            return self.first;
         }
         if next >= self.times.len() {
-            return self.values[self.values.len() - 1];
+            return self.values().last().copied().unwrap_or(self.first);
         }
         on_segment(
             self.times[next - 1],
@@ -185,7 +199,7 @@ impl<'a, T: Interpolate> Playhead<'a, T> {
     pub(crate) fn new(curve: &'a Curve<T>, t: f32) -> (Self, T) {
         let mut head = Self {
             times: curve.times(),
-            values: &curve.values,
+            values: curve.values(),
             next: 0,
             start: f32::NEG_INFINITY,
             until: f32::NEG_INFINITY,
