@@ -7,8 +7,9 @@ use std::f32::consts::{PI, TAU};
 
 use glam::{Quat, Vec3};
 use signcast_sigml::document::{
-    BodyLocation, CircularMotion, DirectedMotion, Direction8, HandConfig, HandLocation, Location,
-    Motion, MotionKind, Repetition, Side, SimpleLocation, Size, WristMotionKind, ZigzagStyle,
+    BodyLocation, CircularMotion, DirectedMotion, Direction8, EllipseDirection, HandConfig,
+    HandLocation, Location, Manner, Motion, MotionKind, Repetition, Side, SimpleLocation, Size,
+    WristMotionKind, ZigzagStyle,
 };
 
 use crate::fingers::{FingerShaper, blend_into};
@@ -26,11 +27,13 @@ pub enum Path {
     Arc {
         bulge: Vec3,
     },
-    /// Side-to-side `amp` for `cycles` waves (wavy: smooth, zigzag: sharp).
+    /// Side-to-side `amp` for `cycles` waves (wavy: smooth, zigzag: sharp), the amplitude
+    /// scaled by `1 + grow·(2s − 1)` along the stroke (a size change; 0: constant).
     Zigzag {
         amp: Vec3,
         cycles: f32,
         wavy: bool,
+        grow: f32,
     },
     /// Round `centre` about `axis` by `angle` radians.
     Circle {
@@ -38,6 +41,9 @@ pub enum Path {
         axis: Vec3,
         angle: f32,
     },
+    /// A circle made elliptical, growing or shrinking, or bent to touch a place in passing
+    /// (a plain circle stays [`Path::Circle`]).
+    Ellipse(Orbit),
     /// The hand rocks about an axis of its own frame.
     Wrist {
         axis_local: Vec3,
@@ -52,6 +58,68 @@ pub enum Path {
         amp2: f32,
         cycles: f32,
     },
+}
+
+/// The geometry of [`Path::Ellipse`]: round `centre` about `axis` by `angle` radians, the
+/// offset from the centre squashed by `squash` along `short` (the ellipse's short axis, in the
+/// circle's plane), scaled from 1 to `grow` over the stroke (a spiral), pushed by `bump`,
+/// fully at progress `bump_at` and fading to nothing at both ends (brushing contact), and
+/// swinging by `wave` for `waves` waves (a zigzag or wavy circle).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Orbit {
+    pub centre: Vec3,
+    pub axis: Vec3,
+    pub angle: f32,
+    pub short: Vec3,
+    pub squash: f32,
+    pub grow: f32,
+    pub bump: Vec3,
+    pub bump_at: f32,
+    pub wave: Vec3,
+    pub waves: f32,
+    pub wavy: bool,
+}
+
+impl Orbit {
+    /// The wrist at progress `s` of a stroke from `from` that drifts by `drift` overall.
+    fn at(&self, from: Vec3, drift: Vec3, s: f32) -> Vec3 {
+        let squash = |v: Vec3, k: f32| v + self.short * (self.short.dot(v) * (k - 1.0));
+        // The offset on the round circle whose squashed image is the start.
+        let r0 = squash(from - self.centre, 1.0 / self.squash.max(1e-3));
+        let q = Quat::from_axis_angle(self.axis, self.angle * s);
+        let scale = 1.0 + (self.grow - 1.0) * s;
+        let bell = if s <= self.bump_at {
+            smoothstep(s / self.bump_at.max(1e-3))
+        } else {
+            smoothstep((1.0 - s) / (1.0 - self.bump_at).max(1e-3))
+        };
+        self.centre
+            + squash(q * r0, self.squash) * scale
+            + drift * s
+            + self.bump * bell
+            + self.wave * wave(s * self.waves, self.wavy)
+    }
+}
+
+/// One wave of a zigzag (sharp) or wavy (smooth) line at `phase` (in cycles), through zero
+/// at whole cycles.
+fn wave(phase: f32, wavy: bool) -> f32 {
+    if wavy {
+        (TAU * phase).sin()
+    } else {
+        // Triangle wave through zero at the ends.
+        let f = (phase + 0.25).fract();
+        if f < 0.5 {
+            4.0 * f - 1.0
+        } else {
+            3.0 - 4.0 * f
+        }
+    }
+}
+
+fn smoothstep(x: f32) -> f32 {
+    let x = x.clamp(0.0, 1.0);
+    x * x * (3.0 - 2.0 * x)
 }
 
 /// One move of a hand between two times.
@@ -282,20 +350,18 @@ impl Stroke {
         match &self.path {
             Path::Line => {}
             Path::Arc { bulge } => wrist += *bulge * (4.0 * s * (1.0 - s)),
-            Path::Zigzag { amp, cycles, wavy } => {
-                let phase = s * cycles;
-                let w = if *wavy {
-                    (TAU * phase).sin()
-                } else {
-                    // Triangle wave through zero at the ends.
-                    let f = (phase + 0.25).fract();
-                    if f < 0.5 {
-                        4.0 * f - 1.0
-                    } else {
-                        3.0 - 4.0 * f
-                    }
-                };
-                wrist += *amp * w;
+            Path::Zigzag {
+                amp,
+                cycles,
+                wavy,
+                grow,
+            } => {
+                let w = wave(s * cycles, *wavy);
+                // `grow` 0 leaves `w` as it is, bit for bit.
+                wrist += *amp * (w * (1.0 + *grow * (2.0 * s - 1.0)));
+            }
+            Path::Ellipse(o) => {
+                wrist = o.at(self.from.wrist, self.to.wrist - self.from.wrist, s);
             }
             Path::Circle {
                 centre,
@@ -351,6 +417,25 @@ fn oscillation(u: f32, amp1: f32, amp2: f32, cycles: f32) -> f32 {
         .min((1.0 - u) * cycles * 4.0)
         .clamp(0.0, 1.0);
     env * if s >= 0.0 { amp1 * s } else { -amp2 * s }
+}
+
+/// How much a size change (`incrdecr` + its size) grows a motion: the factor runs from
+/// `1 − k` to `1 + k` of the plain size over the motion (so the mean size is kept), `k`
+/// positive for increasing, negative for decreasing; 0 without a change. Normal is 3 : 1
+/// from one end to the other, small 5 : 3, big 7 : 1 (no measured values: Animgen's corpus has
+/// no size changes).
+fn size_change(change: Option<signcast_sigml::document::IncrDecr>, size: Option<Size>) -> f32 {
+    use signcast_sigml::document::IncrDecr;
+    let k = match size {
+        Some(Size::Small) => 0.25,
+        Some(Size::Big) => 0.75,
+        None => 0.5,
+    };
+    match change {
+        Some(IncrDecr::Increasing) => k,
+        Some(IncrDecr::Decreasing) => -k,
+        None => 0.0,
+    }
 }
 
 /// Where a posture change without a new location turns the hand about: 0 the wrist, 1 the palm
@@ -506,7 +591,7 @@ impl Planner<'_> {
             } => self.duration(dominant).max(self.duration(nondominant)),
             MotionKind::Repeat { motion, repetition } => {
                 let d = self.duration(motion);
-                let ret = if returns_to_start(motion) {
+                let ret = if !needs_return(motion, repetition) {
                     0.0
                 } else {
                     t.lax_return * d
@@ -553,16 +638,32 @@ impl Planner<'_> {
         match &m.kind {
             MotionKind::Directed(d) => {
                 let to = self.directed_end(d, &st.pose);
-                let path = self.directed_path(d, &st.pose, &to);
+                let mut path = self.directed_path(d, &st.pose, &to);
+                // Brushing contact: the path bows so that its middle touches the location in
+                // passing (a curve's own bow gives way to it; a zigzag keeps its waves, and the
+                // brushing is not made).
+                if matches!(path, Path::Line | Path::Arc { .. })
+                    && let Some(w) = self.brushing_wrist(d.brushing.as_ref(), st)
+                {
+                    path = Path::Arc {
+                        bulge: w - (st.pose.wrist + to.wrist) * 0.5,
+                    };
+                }
                 let profile = if d.zigzag.style.is_some() {
                     Profile::Linear
+                } else if m.attrs.bouncing {
+                    // Bounces off where it stops, in space (after `halt`) or on a contact.
+                    Profile::Bounce
+                } else if m.attrs.has_manner(Manner::Halt) {
+                    // Stops abruptly: no landing at the end.
+                    Profile::Halt
                 } else {
                     Profile::Targetted
                 };
                 self.push(out, st, t0, t1, to, path, profile);
             }
             MotionKind::Circular(c) => {
-                let path = self.circle_path(c, &st.pose);
+                let path = self.circle_path(c, st);
                 let to = st.pose.clone();
                 self.push(out, st, t0, t1, to, path, Profile::Linear);
             }
@@ -664,11 +765,31 @@ impl Planner<'_> {
                 let d = self.duration(motion);
                 let mut tt = t0;
                 let mut seg_start = st.clone();
+                // Each performance is `grow` times the size of the one before
+                // (`repetition_incrdecr`), and a moving repetition starts each one
+                // `shift_step` further on from the last start, the step itself changing by
+                // `step_grow` (`baseshift_incrdecr`).
+                let grow = repetition_growth(repetition.incrdecr, repetition.incrdecr_size);
+                let step_grow = repetition_growth(
+                    repetition.baseshift_incrdecr,
+                    repetition.baseshift_incrdecr_size,
+                );
+                let mut shift_step = repetition.baseshift.map_or(Vec3::ZERO, |b| {
+                    self.dir(b.code()) * self.straight_size(repetition.baseshift_size)
+                });
+                let mut shift = Vec3::ZERO;
+                let mut scale = 1.0;
                 for step in repeat_program(repetition.repetition, repetition.second_repetition) {
                     match step {
                         Step::Motion => {
                             seg_start = st.clone();
+                            let first = out.len();
                             self.plan(motion, st, &mut tt, out);
+                            if scale != 1.0 {
+                                scale_items(&mut out[first..], seg_start.pose.wrist, scale);
+                                st.pose = end_pose(&out[first..], &seg_start.pose);
+                            }
+                            scale *= grow;
                         }
                         Step::Reverse => {
                             // Back along the same way, as long as the motion took.
@@ -678,9 +799,15 @@ impl Planner<'_> {
                             tt += d;
                         }
                         Step::Return => {
-                            if !returns_to_start(motion) {
+                            if needs_return(motion, repetition) {
                                 let ret = self.timing.lax_return * d;
-                                let to = start.pose.clone();
+                                // Back to the start, moved on by the base shift [uncertain:
+                                // only from-start repetitions shift; a continuing one goes on
+                                // from where it ended anyway].
+                                shift += shift_step;
+                                shift_step *= step_grow;
+                                let mut to = start.pose.clone();
+                                to.wrist += shift;
                                 self.push(out, st, tt, tt + ret, to, Path::Line, Profile::Lax);
                                 st.cfg = start.cfg.clone();
                                 tt += ret;
@@ -987,18 +1114,20 @@ impl Planner<'_> {
                 Some(Size::Big) => 2.0,
                 None => 1.0,
             };
-            let side = perpendicular(
-                along,
-                if along.y.abs() > 0.7 {
-                    Vec3::X
-                } else {
-                    Vec3::Y
-                },
-            );
+            // `ellipse_direction` gives the plane of the zigzag: the hand swings along that
+            // direction (in the plane facing the signer), square to the motion.
+            let across = match d.ellipse_direction {
+                Some(e) => self.dir(ellipse_code(e)),
+                None if along.y.abs() > 0.7 => Vec3::X,
+                None => Vec3::Y,
+            };
+            let side = perpendicular(along, across);
             return Path::Zigzag {
                 amp: side * (self.geometry.zigzag_ratio * len * 0.5 * k),
                 cycles: 3.0,
                 wavy: style == ZigzagStyle::Wavy,
+                // `zigzag_incrdecr`, or the converter's `incrdecr` (read into the same field).
+                grow: size_change(d.zigzag.incrdecr, d.zigzag.incrdecr_size),
             };
         }
         if let Some(curve) = d.curve {
@@ -1022,7 +1151,21 @@ impl Planner<'_> {
         Path::Line
     }
 
-    fn circle_path(&self, c: &CircularMotion, from: &HandPose) -> Path {
+    /// The wrist that puts the hand on a brushing location (`None`: no brushing, or one that
+    /// is not made). Only sites on the body and arm are brushed: a site on the other hand is
+    /// left alone, as Animgen does (measured on `remove`: the hand moves straight out past the
+    /// other hand's palm it should brush).
+    fn brushing_wrist(&self, loc: Option<&SimpleLocation>, st: &State) -> Option<Vec3> {
+        let target = match loc? {
+            SimpleLocation::BodyArm(b) => self.target_of(&Location::BodyArm(b.clone()))?,
+            SimpleLocation::Hand(_) | SimpleLocation::Named(_) => return None,
+        };
+        let w = self.wrist_for(&target, st.pose.rot, &st.pose.fingers, &st.cfg);
+        w.is_finite().then_some(w)
+    }
+
+    fn circle_path(&self, c: &CircularMotion, st: &State) -> Path {
+        let from = &st.pose;
         let mut axis = self.dir(c.axis.code());
         if let Some(second) = c.second_axis {
             axis = (axis + self.dir(second.code())).normalize_or_zero();
@@ -1080,11 +1223,95 @@ impl Planner<'_> {
             }
             angle = delta + TAU * (turns - 1.0);
         }
-        Path::Circle {
-            centre: from.wrist - start_dir * radius,
-            axis: if self.flips_odd() { -axis } else { axis },
-            angle,
+        let turn_axis = if self.flips_odd() { -axis } else { axis };
+        let brushing = self.brushing_wrist(c.brushing.as_ref(), st);
+        if c.ellipse_direction.is_none()
+            && c.incrdecr.is_none()
+            && c.zigzag.style.is_none()
+            && brushing.is_none()
+        {
+            return Path::Circle {
+                centre: from.wrist - start_dir * radius,
+                axis: turn_axis,
+                angle,
+            };
         }
+        // An ellipse keeps the circle's radius along its long axis and is `aspect` times
+        // narrower across it (2 : 1; small 1.5 : 1, big 3 : 1). The converter writes a size
+        // after the ellipse to `size`, never `ellipse_size` (sigml.md M4 [quirk]): without
+        // `ellipse_size`, `size` sizes the ellipse too [uncertain: it may be meant for the
+        // ellipse only].
+        let (short, squash) = match c.ellipse_direction {
+            Some(e) => {
+                let aspect = match c.ellipse_size.or(c.size) {
+                    Some(Size::Small) => 1.5,
+                    Some(Size::Big) => 3.0,
+                    None => 2.0,
+                };
+                (
+                    axis.cross(self.ellipse_long(e, axis)).normalize_or_zero(),
+                    1.0 / aspect,
+                )
+            }
+            None => (Vec3::ZERO, 1.0),
+        };
+        // A spiral runs from `1 − k` to `1 + k` of the radius.
+        let k = size_change(c.incrdecr, c.incrdecr_size);
+        let squashed = |v: Vec3| v + short * (short.dot(v) * (squash - 1.0));
+        let mut orbit = Orbit {
+            centre: from.wrist - squashed(start_dir * radius * (1.0 - k)),
+            axis: turn_axis,
+            angle,
+            short,
+            squash,
+            grow: (1.0 + k) / (1.0 - k),
+            bump: Vec3::ZERO,
+            bump_at: 0.5,
+            wave: Vec3::ZERO,
+            waves: 0.0,
+            wavy: false,
+        };
+        if let Some(style) = c.zigzag.style {
+            // A zigzag or wavy circle swings across its plane, along the axis, at a constant
+            // size (sigml.md §3.5.2): a third of the radius as for straight zigzags (small 0.6,
+            // big 2 times that), two waves a turn, in whole half waves so that it ends in the
+            // circle [uncertain: the sources give no numbers].
+            let k = match c.zigzag.size {
+                Some(Size::Small) => 0.6,
+                Some(Size::Big) => 2.0,
+                None => 1.0,
+            };
+            orbit.wave = axis * (self.geometry.zigzag_ratio * radius * k);
+            orbit.waves = ((4.0 * angle / TAU).round() * 0.5).max(0.5);
+            orbit.wavy = style == ZigzagStyle::Wavy;
+        }
+        if let Some(w) = brushing {
+            // Brushing contact: the circle is bent so that its point nearest the location
+            // reaches it (not too near either end, where the bend would be a jerk).
+            let (mut best, mut best_d) = (0.5, f32::MAX);
+            for i in 4..=28 {
+                let s = i as f32 / 32.0;
+                let d = (orbit.at(from.wrist, Vec3::ZERO, s) - w).length();
+                if d < best_d {
+                    (best, best_d) = (s, d);
+                }
+            }
+            orbit.bump = w - orbit.at(from.wrist, Vec3::ZERO, best);
+            orbit.bump_at = best;
+        }
+        Path::Ellipse(orbit)
+    }
+
+    /// The long axis of an ellipse in a circle about `axis` (unit, in the circle's plane).
+    /// `ellipse_direction` is written in the vertical plane facing the signer; for a circle in
+    /// another plane that plane is turned onto the circle's by the least rotation, so that a
+    /// direction along the axis (vertical for a horizontal circle) still means one: the
+    /// vertical becomes out/in there [uncertain: HamNoSys does not say].
+    fn ellipse_long(&self, e: EllipseDirection, axis: Vec3) -> Vec3 {
+        // Mirrored as other directions are (the other hand's ellipse leans the other way).
+        let v = self.dir(ellipse_code(e));
+        let n = if axis.z < 0.0 { -axis } else { axis };
+        perpendicular(axis, Quat::from_rotation_arc(Vec3::Z, n) * v)
     }
 
     fn wrist_axis(&self, m: WristMotionKind) -> Vec3 {
@@ -1332,10 +1559,87 @@ fn repeat_program(first: Option<Repetition>, second: Option<Repetition>) -> Vec<
     steps
 }
 
+/// The direction code along an ellipse direction (a line: either way round).
+fn ellipse_code(e: EllipseDirection) -> &'static str {
+    match e {
+        EllipseDirection::Horizontal => "l",
+        EllipseDirection::RisingRight => "ur",
+        EllipseDirection::Vertical => "u",
+        EllipseDirection::RisingLeft => "ul",
+    }
+}
+
+/// Whether a from-start repetition of `m` needs a return stroke: unless the motion ends where
+/// it began, and also then when each repetition starts elsewhere (a moving repetition).
+fn needs_return(m: &Motion, rep: &signcast_sigml::document::RepetitionAttrs) -> bool {
+    !returns_to_start(m) || rep.baseshift.is_some()
+}
+
+/// The size factor from one repetition to the next of a repetition's size change (1 without
+/// one): ×1.5 (small 1.25, big 2) growing, the inverse shrinking; not measured (no size
+/// changes in Animgen's corpus).
+fn repetition_growth(
+    change: Option<signcast_sigml::document::IncrDecr>,
+    size: Option<Size>,
+) -> f32 {
+    use signcast_sigml::document::IncrDecr;
+    let k = match size {
+        Some(Size::Small) => 1.25,
+        Some(Size::Big) => 2.0,
+        None => 1.5,
+    };
+    match change {
+        Some(IncrDecr::Increasing) => k,
+        Some(IncrDecr::Decreasing) => 1.0 / k,
+        None => 1.0,
+    }
+}
+
+/// Scales the hand's movement in `items` about `origin` by `k` (a repetition made larger or
+/// smaller): every wrist position, bow, wave and circle moves away from `origin` by `k`;
+/// rotations and fingers stay.
+fn scale_items(items: &mut [Item], origin: Vec3, k: f32) {
+    let at = |p: Vec3| origin + (p - origin) * k;
+    for it in items {
+        match it {
+            Item::Stroke(s) => {
+                s.from.wrist = at(s.from.wrist);
+                s.to.wrist = at(s.to.wrist);
+                match &mut s.path {
+                    Path::Arc { bulge } => *bulge *= k,
+                    Path::Zigzag { amp, .. } => *amp *= k,
+                    Path::Circle { centre, .. } => *centre = at(*centre),
+                    Path::Ellipse(o) => {
+                        o.centre = at(o.centre);
+                        o.bump *= k;
+                        o.wave *= k;
+                    }
+                    Path::Line | Path::Wrist { .. } | Path::Fingers { .. } => {}
+                }
+                // Larger, so perhaps too fast for the step limit.
+                s.profile = s.profile.limited(
+                    (s.to.wrist - s.from.wrist).length(),
+                    (s.t1 - s.t0).max(1e-6),
+                    crate::timing::STEP_FPS,
+                    crate::timing::MAX_STEP,
+                );
+            }
+            Item::Par { start, parts, .. } => {
+                start.wrist = at(start.wrist);
+                for part in parts {
+                    scale_items(part, origin, k);
+                }
+            }
+            Item::Reversed { items, .. } => scale_items(items, origin, k),
+        }
+    }
+}
+
 /// Motions that end where they began (whole circles, oscillations) need no return stroke.
 fn returns_to_start(m: &Motion) -> bool {
     match &m.kind {
-        MotionKind::Circular(c) => c.end.is_none() || c.end == c.start,
+        // A spiral ends off its start.
+        MotionKind::Circular(c) => c.incrdecr.is_none() && (c.end.is_none() || c.end == c.start),
         MotionKind::Wrist { .. } | MotionKind::Fingerplay { .. } | MotionKind::NoMotion => true,
         MotionKind::Par(ms) => ms.iter().all(returns_to_start),
         MotionKind::Seq(ms) => {

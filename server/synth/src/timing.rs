@@ -112,7 +112,21 @@ pub enum Profile {
     Linear,
     /// Smoothstep: gentler than targetted, used when a targetted move would be too fast.
     Smooth,
+    /// Stopping abruptly (`halt`): the move speeds up and stops dead, done in the first
+    /// [`HALT_SPAN`] of the time, then holds (measured on Animgen's `book`: the way covered
+    /// grows as the [`HALT_POWER`] of the time, the last frame step the largest).
+    Halt,
+    /// Bouncing (`bouncing`): there as for [`Profile::Halt`], then rebounding [`BOUNCE`] of the
+    /// way back and settling at the end again [uncertain: no measured bounce].
+    Bounce,
 }
+
+/// The part of its time a halting move takes to get there ([`Profile::Halt`]).
+const HALT_SPAN: f32 = 0.6;
+/// How a halting move's progress grows with its time.
+const HALT_POWER: f32 = 1.6;
+/// How far a bouncing move rebounds, as a part of its way.
+const BOUNCE: f32 = 0.15;
 
 /// Progress of a targetted move at tenths of its time, from Animgen's frames.
 const TARGETTED: [f32; 11] = [
@@ -134,6 +148,14 @@ impl Profile {
         let table = match self {
             Profile::Linear => return u,
             Profile::Smooth => return u * u * (3.0 - 2.0 * u),
+            Profile::Halt => return (u / HALT_SPAN).min(1.0).powf(HALT_POWER),
+            Profile::Bounce => {
+                if u < HALT_SPAN {
+                    return (u / HALT_SPAN).powf(HALT_POWER);
+                }
+                let back = (std::f32::consts::PI * (u - HALT_SPAN) / (1.0 - HALT_SPAN)).sin();
+                return 1.0 - BOUNCE * back.max(0.0);
+            }
             Profile::Targetted => &TARGETTED,
             Profile::Lax => &LAX,
         };
@@ -152,6 +174,7 @@ impl Profile {
             Profile::Lax => 1.7,
             Profile::Linear => 1.0,
             Profile::Smooth => 1.5,
+            Profile::Halt | Profile::Bounce => HALT_POWER / HALT_SPAN,
         }
     }
 
@@ -190,6 +213,7 @@ mod tests {
             Profile::Lax,
             Profile::Linear,
             Profile::Smooth,
+            Profile::Halt,
         ] {
             assert_eq!(p.at(0.0), 0.0);
             assert!((p.at(1.0) - 1.0).abs() < 1e-6);
@@ -203,6 +227,23 @@ mod tests {
         // The targetted move is late, the lax one early.
         assert!(Profile::Targetted.at(0.3) < 0.3);
         assert!(Profile::Lax.at(0.3) > 0.3);
+    }
+
+    #[test]
+    fn a_halt_stops_at_full_speed_and_a_bounce_comes_back() {
+        for p in [Profile::Halt, Profile::Bounce] {
+            assert_eq!(p.at(0.0), 0.0);
+            assert!((p.at(HALT_SPAN) - 1.0).abs() < 1e-6);
+            assert!((p.at(1.0) - 1.0).abs() < 1e-6);
+            // Fastest just before the stop, and no faster than its peak slope says.
+            let step = p.at(HALT_SPAN) - p.at(HALT_SPAN - 0.01);
+            assert!(
+                step > 0.02 && step <= 0.01 * p.peak_slope() + 1e-6,
+                "{p:?}: {step}"
+            );
+        }
+        assert!((Profile::Halt.at(0.8) - 1.0).abs() < 1e-6);
+        assert!((Profile::Bounce.at(0.8) - (1.0 - BOUNCE)).abs() < 1e-6);
     }
 
     #[test]
