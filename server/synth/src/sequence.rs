@@ -563,25 +563,21 @@ fn plan_manual(
     if !nd_active {
         end = ends[0];
     }
-    // The shorter hand holds until the sign ends.
-    for h in 0..2 {
+    // The shorter hand holds until the sign ends. The pose each hand ends in is its last
+    // item's at its end: the hold's when one was added (evaluated, as keying will, rather than
+    // assumed equal to where it starts), else the one just worked out.
+    let end_pose = [0, 1].map(|h| {
         let last = motion::end_pose(&items[h], &prev[h]);
         let last_t = items[h].last().map_or(start, Item::end);
         if last_t < end - 1e-4 {
-            items[h].push(Item::Stroke(Stroke::new(
-                last_t,
-                end,
-                last.clone(),
-                last,
-                Path::Line,
-                Profile::Linear,
-            )));
+            let hold = Stroke::new(last_t, end, last.clone(), last, Path::Line, Profile::Linear);
+            let pose = hold.eval(end);
+            items[h].push(Item::Stroke(hold));
+            pose
+        } else {
+            last
         }
-    }
-    let end_pose = [
-        motion::end_pose(&items[0], &prev[0]),
-        motion::end_pose(&items[1], &prev[1]),
-    ];
+    });
     Ok(SignPlan {
         items,
         end_pose,
