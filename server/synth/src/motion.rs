@@ -140,12 +140,15 @@ pub struct Stroke {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Item {
     Stroke(Stroke),
-    /// Parallel parts from a common start pose; their changes add up.
+    /// Parallel parts from a common start pose; their changes add up. Made by [`Item::par`].
     Par {
         t0: f32,
         t1: f32,
         start: HandPose,
         parts: Vec<Vec<Item>>,
+        /// For each part, whether it always leaves the fingers as `start` has them (known
+        /// once, not compared joint by joint at every key).
+        keeps_fingers: Vec<bool>,
     },
     /// Contiguous items played backwards over the same span (the other hand of an
     /// out-of-phase sign, sigml.md §3.1 `outofphase`).
@@ -157,6 +160,21 @@ pub enum Item {
 }
 
 impl Item {
+    /// Parallel `parts` from `start` over `t0..t1`.
+    pub fn par(t0: f32, t1: f32, start: HandPose, parts: Vec<Vec<Item>>) -> Item {
+        let keeps_fingers = parts
+            .iter()
+            .map(|part| keeps_fingers(part, &start.fingers))
+            .collect();
+        Item::Par {
+            t0,
+            t1,
+            start,
+            parts,
+            keeps_fingers,
+        }
+    }
+
     pub fn start(&self) -> f32 {
         match self {
             Item::Stroke(s) => s.t0,
@@ -205,16 +223,21 @@ impl Item {
                     out.fingers.clear();
                 }
             },
-            Item::Par { start, parts, .. } => {
+            Item::Par {
+                start,
+                parts,
+                keeps_fingers,
+                ..
+            } => {
                 copy_pose(out, start);
                 let inv = start.rot.inverse();
                 let mut p = pool.pop().unwrap_or_else(empty_pose);
-                for part in parts {
+                for (part, &keeps) in parts.iter().zip(keeps_fingers) {
                     eval_items_in(part, t, Some(start), &mut p, pool);
                     out.wrist += p.wrist - start.wrist;
                     out.rot = (p.rot * inv) * out.rot;
                     // A part that leaves the handshape as it started changes no finger.
-                    if p.fingers != start.fingers {
+                    if !keeps && p.fingers != start.fingers {
                         for ((f, pf), sf) in
                             out.fingers.iter_mut().zip(&p.fingers).zip(&start.fingers)
                         {
@@ -227,6 +250,17 @@ impl Item {
             }
         }
     }
+}
+
+/// Whether evaluating `items` gives the fingers `fingers` at every time: plain strokes that
+/// keep the handshape they start in, which is `fingers` (anything else may change them).
+fn keeps_fingers(items: &[Item], fingers: &[Quat]) -> bool {
+    items.iter().all(|it| match it {
+        Item::Stroke(s) => {
+            s.still_fingers && !matches!(s.path, Path::Fingers { .. }) && s.from.fingers == fingers
+        }
+        Item::Par { .. } | Item::Reversed { .. } => false,
+    })
 }
 
 fn empty_pose() -> HandPose {
@@ -724,12 +758,7 @@ impl Planner<'_> {
                     }
                     parts.push(items);
                 }
-                let item = Item::Par {
-                    t0,
-                    t1: t1.max(t0 + 1e-3),
-                    start,
-                    parts,
-                };
+                let item = Item::par(t0, t1.max(t0 + 1e-3), start, parts);
                 st.pose = item.eval(t1);
                 st.cfg = cfg;
                 out.push(item);
@@ -1022,12 +1051,7 @@ impl Planner<'_> {
                         crate::timing::MAX_STEP,
                     ),
                 ));
-                let item = Item::Par {
-                    t0,
-                    t1: t1.max(t0 + 1e-3),
-                    start,
-                    parts: vec![inner, vec![fix_stroke]],
-                };
+                let item = Item::par(t0, t1.max(t0 + 1e-3), start, vec![inner, vec![fix_stroke]]);
                 st.pose = item.eval(t1);
                 st.cfg = cfg;
                 st.place = sub.place;
