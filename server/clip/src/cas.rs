@@ -276,7 +276,10 @@ fn push_fixed5(out: &mut Vec<u8>, v: f32) {
         *slot = b'0' + d as u8;
     }
     len += keep;
-    out.extend_from_slice(&b[..len]);
+    // The whole buffer, then cut: a copy of known size (a few moves), not a memcpy call.
+    let at = out.len();
+    out.extend_from_slice(&b);
+    out.truncate(at + len);
 }
 
 /// A bone's element as last written: its text, the length of the part before the rotation,
