@@ -181,6 +181,18 @@ pub struct RigParts<'a> {
 }
 
 impl Rig {
+    /// The rig's parts, borrowed (what a [`motion::Planner`] plans with).
+    pub fn parts(&self) -> RigParts<'_> {
+        RigParts {
+            sk: &self.sk,
+            rest: &self.rest,
+            space: &self.space,
+            timing: &self.timing,
+            geometry: &self.geometry,
+            shaper: &self.shaper,
+        }
+    }
+
     /// A rig from a whole avatar: the manual part and its nonmanuals.
     pub fn from_avatar(avatar: &Avatar) -> Result<Rig, SynthError> {
         let mut rig = Rig::new(&avatar.asd, &avatar.config)?;

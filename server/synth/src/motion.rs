@@ -557,6 +557,32 @@ pub struct State {
     pub place: Option<Vec3>,
 }
 
+impl<'a> Planner<'a> {
+    /// A planner for `hand` on these rig parts, as for a one-handed sign: nothing mirrored,
+    /// no partner, no home (the fields say what a two-handed sign changes).
+    pub fn new(rig: &crate::RigParts<'a>, hand: Hand) -> Self {
+        Planner {
+            sk: rig.sk,
+            rest: rig.rest,
+            space: rig.space,
+            timing: rig.timing,
+            geometry: rig.geometry,
+            shaper: rig.shaper,
+            hand,
+            mirror: false,
+            literal_split: false,
+            partner: None,
+            passive: false,
+            mirror_oi: false,
+            mirror_ud: false,
+            home: None,
+            both: false,
+            mirror_config: false,
+            rejoin: None,
+        }
+    }
+}
+
 impl Planner<'_> {
     fn dir(&self, code: &str) -> Vec3 {
         let mut v = orientation::direction(code).unwrap_or(Vec3::Z);

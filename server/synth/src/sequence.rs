@@ -594,23 +594,11 @@ fn make_planner<'a>(
     partner: Option<&'a [Item]>,
 ) -> Planner<'a> {
     Planner {
-        sk: &rig.sk,
-        rest: &rig.rest,
-        space: &rig.space,
-        timing: &rig.timing,
-        geometry: &rig.geometry,
-        shaper: &rig.shaper,
-        hand,
         mirror,
         literal_split,
         partner,
-        passive: false,
-        mirror_oi: false,
-        mirror_ud: false,
-        home: None,
-        both: false,
         mirror_config: mirror,
-        rejoin: None,
+        ..Planner::new(&rig.parts(), hand)
     }
 }
 
@@ -727,23 +715,8 @@ pub fn wait_posture(
         let rot: Quat = crate::orientation::hand_rotation(f, p, sk.arms[hand.index()].palm_local);
         let fingers = rig_parts.shaper.rest(hand);
         let planner = Planner {
-            sk,
-            rest: rig_parts.rest,
-            space: rig_parts.space,
-            timing: rig_parts.timing,
-            geometry: rig_parts.geometry,
-            shaper: rig_parts.shaper,
-            hand,
-            mirror: false,
             literal_split: true,
-            partner: None,
-            passive: false,
-            mirror_oi: false,
-            mirror_ud: false,
-            home: None,
-            both: false,
-            mirror_config: false,
-            rejoin: None,
+            ..Planner::new(rig_parts, hand)
         };
         let wrist = planner.wrist_for(
             &Target {

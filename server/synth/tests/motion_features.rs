@@ -22,25 +22,7 @@ fn rig() -> Rig {
 }
 
 fn planner(rig: &Rig) -> Planner<'_> {
-    Planner {
-        sk: &rig.sk,
-        rest: &rig.rest,
-        space: &rig.space,
-        timing: &rig.timing,
-        geometry: &rig.geometry,
-        shaper: &rig.shaper,
-        hand: Hand::Dominant,
-        mirror: false,
-        literal_split: false,
-        partner: None,
-        passive: false,
-        mirror_oi: false,
-        mirror_ud: false,
-        home: None,
-        both: false,
-        mirror_config: false,
-        rejoin: None,
-    }
+    Planner::new(&rig.parts(), Hand::Dominant)
 }
 
 /// The first motion of a sign whose manual part is `motion_xml` after a flat hand.
