@@ -2,7 +2,6 @@
 //! configuration, in the order of [`crate::skeleton::Arm::fingers`].
 
 use glam::Quat;
-use signcast_clip::Interpolate;
 use signcast_sigml::document::HandConfig;
 
 use crate::handshape::{Hands, Side};
@@ -78,22 +77,5 @@ impl FingerShaper {
             Err(e) => tracing::debug!("handshape fallback to rest: {e}"),
         }
         out
-    }
-}
-
-/// Per-joint blend of two finger poses (normalised linear interpolation on the short arc).
-pub fn blend(a: &[Quat], b: &[Quat], s: f32) -> Vec<Quat> {
-    let mut out = Vec::with_capacity(a.len().min(b.len()));
-    blend_into(a, b, s, &mut out);
-    out
-}
-
-/// [`blend`] into `out` (cleared first; its buffer reused).
-pub fn blend_into(a: &[Quat], b: &[Quat], s: f32, out: &mut Vec<Quat>) {
-    let n = a.len().min(b.len());
-    out.clear();
-    out.resize(n, Quat::IDENTITY);
-    for ((o, &x), &y) in out.iter_mut().zip(&a[..n]).zip(&b[..n]) {
-        *o = Quat::interpolate(x, y, s);
     }
 }

@@ -12,7 +12,7 @@ use signcast_sigml::document::{
     WristMotionKind, ZigzagStyle,
 };
 
-use crate::fingers::{FingerShaper, blend_into};
+use crate::fingers::FingerShaper;
 use crate::location::{self, HandPoint, Space, Target};
 use crate::orientation;
 use crate::posture::{self, HandPose};
@@ -134,6 +134,25 @@ pub struct Stroke {
     /// `from` and `to` have the same finger rotations (most strokes keep their handshape):
     /// known once, not compared joint by joint at every key.
     still_fingers: bool,
+    /// For a change of handshape, each finger joint's `to − from` on the short arc: the
+    /// blend at every key is then `from + s·delta`, normalised (what
+    /// [`Quat::interpolate`](signcast_clip::Interpolate) computes, without the arc test and
+    /// the difference each time).
+    finger_delta: Vec<Quat>,
+}
+
+/// Each joint's short-arc difference from `from` to `to` (empty when they are equal).
+fn finger_delta(from: &[Quat], to: &[Quat]) -> Vec<Quat> {
+    if from == to {
+        return Vec::new();
+    }
+    from.iter()
+        .zip(to)
+        .map(|(&a, &b)| {
+            let b = if a.dot(b) < 0.0 { -b } else { b };
+            b - a
+        })
+        .collect()
 }
 
 /// A piece of a hand's timeline.
@@ -338,6 +357,7 @@ impl Stroke {
         profile: Profile,
     ) -> Self {
         let still_fingers = from.fingers == to.fingers;
+        let finger_delta = finger_delta(&from.fingers, &to.fingers);
         Self {
             t0,
             t1,
@@ -346,12 +366,14 @@ impl Stroke {
             path,
             profile,
             still_fingers,
+            finger_delta,
         }
     }
 
     /// Makes the stroke end in `to` instead.
     pub fn set_to(&mut self, to: HandPose) {
         self.still_fingers = self.from.fingers == to.fingers;
+        self.finger_delta = finger_delta(&self.from.fingers, &to.fingers);
         self.to = to;
     }
 
@@ -378,7 +400,14 @@ impl Stroke {
             out.fingers.clear();
             out.fingers.extend_from_slice(&self.from.fingers);
         } else {
-            blend_into(&self.from.fingers, &self.to.fingers, s, &mut out.fingers);
+            out.fingers.clear();
+            out.fingers.extend(
+                self.from
+                    .fingers
+                    .iter()
+                    .zip(&self.finger_delta)
+                    .map(|(&a, &d)| (a + d * s).normalize()),
+            );
         }
         let fingers = &mut out.fingers;
         match &self.path {
@@ -1772,5 +1801,53 @@ fn targets_split(m: &Motion) -> bool {
         MotionKind::Par(v) | MotionKind::Seq(v) => v.iter().any(targets_split),
         MotionKind::Repeat { motion, .. } => targets_split(motion),
         _ => false,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use signcast_clip::Interpolate;
+
+    /// A stroke that changes the handshape blends each finger joint as the clip's quaternion
+    /// interpolation does (short arc, normalised), bit for bit, across a hemisphere flip; one
+    /// that keeps it copies the fingers.
+    #[test]
+    fn a_handshape_change_blends_each_joint_on_the_short_arc() {
+        let pose = |fingers: Vec<Quat>| HandPose {
+            wrist: Vec3::ZERO,
+            rot: Quat::IDENTITY,
+            fingers,
+        };
+        let a = vec![
+            Quat::from_rotation_z(0.1),
+            Quat::from_rotation_x(0.7),
+            Quat::IDENTITY,
+        ];
+        let b = vec![
+            -Quat::from_rotation_z(0.9),
+            Quat::from_rotation_y(-0.4),
+            Quat::from_rotation_x(1.2),
+        ];
+        let s = Stroke::new(
+            0.0,
+            1.0,
+            pose(a.clone()),
+            pose(b.clone()),
+            Path::Line,
+            Profile::Linear,
+        );
+        for k in 0..=10 {
+            let t = k as f32 / 10.0;
+            let want: Vec<Quat> = a
+                .iter()
+                .zip(&b)
+                .map(|(&x, &y)| Quat::interpolate(x, y, t))
+                .collect();
+            assert_eq!(s.eval(t).fingers, want, "t {t}");
+        }
+        let mut held = s.clone();
+        held.set_to(pose(a.clone()));
+        assert_eq!(held.eval(0.5).fingers, a);
     }
 }
