@@ -87,11 +87,13 @@ impl From<AnimateError> for ApiError {
 /// Turn `sigml` into a clip for `avatar`: parse (HNS-SiGML, HamNoSys, gestural SiGML),
 /// synthesise on the avatar's prepared rig, and put the tracks in the avatar's rig order.
 /// Strict: any error in any sign fails the request, naming the sign and its position. Pure
-/// and synchronous; callers run it off the async threads.
+/// and synchronous; callers run it off the async threads. Keyed at `fps`, the rate the clip
+/// will be sampled at.
 pub fn animate(
     avatar: &AvatarEntry,
     sigml: &[u8],
     limits: &Limits,
+    fps: f32,
 ) -> Result<Animated, AnimateError> {
     if sigml.len() > limits.max_sigml_bytes {
         return Err(AnimateError::TooLarge {
@@ -122,7 +124,7 @@ pub fn animate(
         sign: None,
         message,
     })?;
-    let options = signcast_synth::Options::default();
+    let options = signcast_synth::Options { fps };
     let synthesis = signcast_synth::synthesize_with(doc, rig, &options);
     if let Some(f) = synthesis.failures.first() {
         let sign = doc

@@ -111,7 +111,7 @@ impl Signcast for Service {
         let r = async {
             let fps = check_fps(req.fps)?;
             let avatar = find_avatar(&self.app, &req.avatar)?;
-            let clip = synthesize(&self.app, &avatar, req.sigml).await?;
+            let clip = synthesize(&self.app, &avatar, req.sigml, fps).await?;
             let name = avatar.name.clone();
             tokio::task::spawn_blocking(move || Plan::new(clip, fps).to_proto(&name))
                 .await

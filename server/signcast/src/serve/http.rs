@@ -110,7 +110,7 @@ async fn animate(
         }
     };
     let avatar = find_avatar(&app, &body.avatar)?;
-    let clip = synthesize(&app, &avatar, body.sigml).await?;
+    let clip = synthesize(&app, &avatar, body.sigml, fps).await?;
     let name = avatar.name.clone();
     // Encoding a long clip is real work: keep it off the async threads.
     let bytes = tokio::task::spawn_blocking(move || -> Result<Vec<u8>, ApiError> {

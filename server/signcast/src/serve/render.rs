@@ -359,7 +359,7 @@ async fn start(
     let avatar = find_avatar(app, &body.avatar)?;
     // Refuse before synthesis: a full pool costs the caller nothing.
     let ticket = app.renders.admit()?;
-    let clip = synthesize(app, &avatar, body.sigml).await?.clip;
+    let clip = synthesize(app, &avatar, body.sigml, fps).await?.clip;
     let frames = (f64::from(clip.duration) * f64::from(fps)).ceil();
     if frames > MAX_FRAMES as f64 {
         return Err(ApiError::new(

@@ -15,11 +15,13 @@ use super::registry::AvatarEntry;
 use super::streaming::{self, Control, Options, Phase, Slot, Spec};
 use super::wire::Synthesized;
 
-/// Synthesise `sigml` for `avatar` on a blocking thread, within the request timeout.
+/// Synthesise `sigml` for `avatar` on a blocking thread, within the request timeout, keyed at
+/// `fps` (the rate the clip will be sampled at: then every frame reads a key).
 pub async fn synthesize(
     app: &App,
     avatar: &Arc<AvatarEntry>,
     sigml: String,
+    fps: f32,
 ) -> Result<Synthesized, ApiError> {
     if sigml.len() > app.limits.max_sigml_bytes {
         return Err(ApiError::new(
@@ -35,7 +37,7 @@ pub async fn synthesize(
     let limits = app.limits;
     let entry = avatar.clone();
     let started = Instant::now();
-    let job = tokio::task::spawn_blocking(move || animate(&entry, sigml.as_bytes(), &limits));
+    let job = tokio::task::spawn_blocking(move || animate(&entry, sigml.as_bytes(), &limits, fps));
     let result = tokio::time::timeout(app.limits.request_timeout, job)
         .await
         .map_err(|_| {
@@ -94,7 +96,7 @@ pub async fn start_stream(
     let options = Options::from_proto(req.options.as_ref())?;
     let avatar = find_avatar(app, &req.avatar)?;
     let slot = take_slot(app)?;
-    let clip = synthesize(app, &avatar, req.sigml).await?;
+    let clip = synthesize(app, &avatar, req.sigml, options.fps).await?;
     let spec = Spec {
         header: streaming::header_for(&avatar, &options),
         options,
@@ -112,6 +114,8 @@ pub async fn start_stream(
 pub struct Session {
     app: App,
     avatar: Arc<AvatarEntry>,
+    /// The stream's frame rate, which enqueued documents are keyed at.
+    fps: f32,
     control: mpsc::Sender<Control>,
 }
 
@@ -132,9 +136,10 @@ impl Session {
         let clips = if start.sigml.is_empty() {
             Vec::new()
         } else {
-            vec![synthesize(app, &avatar, start.sigml).await?]
+            vec![synthesize(app, &avatar, start.sigml, options.fps).await?]
         };
         let (control, control_rx) = mpsc::channel(32);
+        let spec_fps = options.fps;
         let spec = Spec {
             header: streaming::header_for(&avatar, &options),
             options,
@@ -149,6 +154,7 @@ impl Session {
             Session {
                 app: app.clone(),
                 avatar,
+                fps: spec_fps,
                 control,
             },
             events,
@@ -175,7 +181,7 @@ impl Session {
                         "the server is shutting down",
                     ))
                 } else {
-                    match synthesize(&self.app, &self.avatar, e.sigml).await {
+                    match synthesize(&self.app, &self.avatar, e.sigml, self.fps).await {
                         Ok(clip) => Control::Enqueue(clip),
                         Err(e) => Control::Error(e),
                     }
