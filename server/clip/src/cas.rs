@@ -276,9 +276,15 @@ fn push_fixed5(out: &mut Vec<u8>, v: f32) {
         *slot = b'0' + d as u8;
     }
     len += keep;
-    // The whole buffer, then cut: a copy of known size (a few moves), not a memcpy call.
+    push_head(out, &b, len);
+}
+
+/// Appends the first `len` bytes of `bytes`: the whole fixed-size buffer, then cut, which is a
+/// copy of known size (a few vector moves), not a `memmove` call (the hot loop of CAS output
+/// appends a number or a bone's element at a time).
+fn push_head<const N: usize>(out: &mut Vec<u8>, bytes: &[u8; N], len: usize) {
     let at = out.len();
-    out.extend_from_slice(&b);
+    out.extend_from_slice(bytes);
     out.truncate(at + len);
 }
 
@@ -291,9 +297,9 @@ struct BoneText {
     element: Element,
 }
 
-/// A bone's element text (about 100 bytes) in a fixed-size buffer: appending it every frame
-/// is then a copy of known size, a few vector moves, rather than a `memmove` call per bone
-/// per frame (a fifth of CAS writing); a longer text is appended from its Vec.
+/// A bone's element text (about 100 bytes) in a fixed-size buffer, appended every frame by
+/// [`push_head`] (a `memmove` call per bone per frame was a fifth of CAS writing); a longer
+/// text is appended from its Vec.
 #[derive(Clone, Copy)]
 struct Element {
     bytes: [u8; Element::SIZE],
@@ -325,11 +331,7 @@ impl Element {
     /// Appends the element (`text`, the same bytes, when they did not fit).
     fn push_to(&self, out: &mut Vec<u8>, text: &[u8]) {
         match self.len {
-            Some(len) => {
-                let at = out.len();
-                out.extend_from_slice(&self.bytes);
-                out.truncate(at + len);
-            }
+            Some(len) => push_head(out, &self.bytes, len),
             None => out.extend_from_slice(text),
         }
     }

@@ -197,13 +197,10 @@ impl FingerKeys {
             return Curve::constant(fallback);
         }
         let blocks = self.values.chunks_exact(self.per);
-        let first = self.values[p];
-        if blocks
-            .clone()
-            .all(|b| b[p] == first || same_rotation(b[p], first, 1e-12))
-        {
-            return Curve::constant(first);
+        if let Some(still) = still_curve(blocks.clone().map(|b| b[p]), fallback) {
+            return still;
         }
+        let first = self.values[p];
         // A run of equal keys is keyed at its first and last time, as every_key keys it.
         let runs = 2 * self.starts.len();
         let (mut kt, mut kv) = (Vec::with_capacity(runs), Vec::with_capacity(runs));
@@ -396,12 +393,12 @@ impl Warp {
 
 /// The constant curve of keys that do not move (`fallback` for none), or `None` when some key
 /// moves. Same rotation up to rounding: a dot-product test cannot tell (1 − 1e-9 is 1.0 in f32).
-fn still_curve(vals: &[Quat], fallback: Quat) -> Option<Curve<Quat>> {
-    let Some(&first) = vals.first() else {
+fn still_curve(vals: impl IntoIterator<Item = Quat>, fallback: Quat) -> Option<Curve<Quat>> {
+    let mut vals = vals.into_iter();
+    let Some(first) = vals.next() else {
         return Some(Curve::constant(fallback));
     };
-    vals.iter()
-        .all(|&q| q == first || same_rotation(q, first, 1e-12))
+    vals.all(|q| q == first || same_rotation(q, first, 1e-12))
         .then(|| Curve::constant(first))
 }
 
@@ -410,7 +407,7 @@ fn still_curve(vals: &[Quat], fallback: Quat) -> Option<Curve<Quat>> {
 /// Dropping the keys that neighbours interpolate ([`compress`]) tested every key of every
 /// moving bone to drop 62 % of them on the corpus, and cost more than it saved.
 fn every_key(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Quat> {
-    if let Some(still) = still_curve(vals, fallback) {
+    if let Some(still) = still_curve(vals.iter().copied(), fallback) {
         return still;
     }
     let first = vals.first().copied().unwrap_or(fallback);
@@ -441,7 +438,7 @@ fn every_key(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Quat> {
 /// A curve through the keys, constant when nothing moves, with keys dropped where their
 /// neighbours interpolate them closely (sampling stays cheap).
 pub(crate) fn compress(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Quat> {
-    if let Some(still) = still_curve(vals, fallback) {
+    if let Some(still) = still_curve(vals.iter().copied(), fallback) {
         return still;
     }
     let first = vals.first().copied().unwrap_or(fallback);

@@ -298,7 +298,7 @@ pub fn synthesize_with(doc: &Document, rig: &Rig, options: &Options) -> Synthesi
     tl.duration = t;
     let mut clip = keying::build_clip(rig, &tl, options.fps);
     let warnings = match &rig.nonmanuals {
-        Some(nm) => nm.apply_at(&mut clip, doc, &failures, options.fps).warnings,
+        Some(nm) => nm.apply(&mut clip, doc, &failures, options.fps).warnings,
         None => Vec::new(),
     };
     Synthesis {

@@ -131,28 +131,37 @@ pub struct Stroke {
     to: HandPose,
     pub path: Path,
     pub profile: Profile,
-    /// `from` and `to` have the same finger rotations (most strokes keep their handshape):
-    /// known once, not compared joint by joint at every key.
-    still_fingers: bool,
-    /// For a change of handshape, each finger joint's `to − from` on the short arc: the
-    /// blend at every key is then `from + s·delta`, normalised (what
-    /// [`Quat::interpolate`](signcast_clip::Interpolate) computes, without the arc test and
-    /// the difference each time).
-    finger_delta: Vec<Quat>,
+    /// What the fingers do, known once rather than compared joint by joint at every key.
+    fingers: FingerChange,
 }
 
-/// Each joint's short-arc difference from `from` to `to` (empty when they are equal).
-fn finger_delta(from: &[Quat], to: &[Quat]) -> Vec<Quat> {
-    if from == to {
-        return Vec::new();
+/// How a stroke's fingers go from `from` to `to`.
+#[derive(Debug, Clone, PartialEq)]
+enum FingerChange {
+    /// The same rotations at both ends (most strokes keep their handshape): copied.
+    Keep,
+    /// A change of handshape: each joint's `to − from` on the short arc, so that the blend at
+    /// every key is `from + s·delta`, normalised (what
+    /// [`Quat::interpolate`](signcast_clip::Interpolate) computes, without the arc test and the
+    /// difference each time).
+    Blend(Vec<Quat>),
+}
+
+impl FingerChange {
+    fn between(from: &[Quat], to: &[Quat]) -> Self {
+        if from == to {
+            return FingerChange::Keep;
+        }
+        FingerChange::Blend(
+            from.iter()
+                .zip(to)
+                .map(|(&a, &b)| {
+                    let b = if a.dot(b) < 0.0 { -b } else { b };
+                    b - a
+                })
+                .collect(),
+        )
     }
-    from.iter()
-        .zip(to)
-        .map(|(&a, &b)| {
-            let b = if a.dot(b) < 0.0 { -b } else { b };
-            b - a
-        })
-        .collect()
 }
 
 /// A piece of a hand's timeline.
@@ -276,7 +285,9 @@ impl Item {
 fn keeps_fingers(items: &[Item], fingers: &[Quat]) -> bool {
     items.iter().all(|it| match it {
         Item::Stroke(s) => {
-            s.still_fingers && !matches!(s.path, Path::Fingers { .. }) && s.from.fingers == fingers
+            s.fingers == FingerChange::Keep
+                && !matches!(s.path, Path::Fingers { .. })
+                && s.from.fingers == fingers
         }
         Item::Par { .. } | Item::Reversed { .. } => false,
     })
@@ -356,8 +367,7 @@ impl Stroke {
         path: Path,
         profile: Profile,
     ) -> Self {
-        let still_fingers = from.fingers == to.fingers;
-        let finger_delta = finger_delta(&from.fingers, &to.fingers);
+        let fingers = FingerChange::between(&from.fingers, &to.fingers);
         Self {
             t0,
             t1,
@@ -365,15 +375,13 @@ impl Stroke {
             to,
             path,
             profile,
-            still_fingers,
-            finger_delta,
+            fingers,
         }
     }
 
     /// Makes the stroke end in `to` instead.
     pub fn set_to(&mut self, to: HandPose) {
-        self.still_fingers = self.from.fingers == to.fingers;
-        self.finger_delta = finger_delta(&self.from.fingers, &to.fingers);
+        self.fingers = FingerChange::between(&self.from.fingers, &to.fingers);
         self.to = to;
     }
 
@@ -394,20 +402,18 @@ impl Stroke {
         let s = self.profile.at(u);
         let mut wrist = self.from.wrist.lerp(self.to.wrist, s);
         let mut rot = nlerp(self.from.rot, self.to.rot, s);
-        if self.still_fingers {
-            // Most strokes keep their handshape: a copy, not one blend per finger joint per
-            // key (the blend of equal rotations differs from them by rounding only).
-            out.fingers.clear();
-            out.fingers.extend_from_slice(&self.from.fingers);
-        } else {
-            out.fingers.clear();
-            out.fingers.extend(
+        out.fingers.clear();
+        match &self.fingers {
+            // A copy, not one blend per finger joint per key (the blend of equal rotations
+            // differs from them by rounding only).
+            FingerChange::Keep => out.fingers.extend_from_slice(&self.from.fingers),
+            FingerChange::Blend(delta) => out.fingers.extend(
                 self.from
                     .fingers
                     .iter()
-                    .zip(&self.finger_delta)
+                    .zip(delta)
                     .map(|(&a, &d)| (a + d * s).normalize()),
-            );
+            ),
         }
         let fingers = &mut out.fingers;
         match &self.path {

@@ -306,13 +306,6 @@ impl<'a> FramesIn<'a> {
         }
     }
 
-    /// Point `p` of joint `j`'s frame in `root`'s frame; `None` when `j` is not below `root`.
-    /// Agrees with [`Skeleton::point_in_frame`] up to rounding.
-    pub fn point(&mut self, j: usize, p: Vec3) -> Option<Vec3> {
-        let (r, t) = self.frame(j)?;
-        Some(t + r * p)
-    }
-
     /// Rotation and origin of joint `j`'s frame in `root`'s; `None` when `j` is not below
     /// `root`.
     pub fn frame(&mut self, j: usize) -> Option<(Quat, Vec3)> {
@@ -367,10 +360,11 @@ mod tests {
             let mut frames = FramesIn::new(&sk, &local, arm.wrist);
             for &(j, off) in sites {
                 let walked = sk.point_in_frame(&local, arm.wrist, j, off).unwrap();
-                let shared = frames.point(j, off).unwrap();
+                let (r, t) = frames.frame(j).unwrap();
+                let shared = t + r * off;
                 assert!((walked - shared).length() < 1e-6, "{walked} vs {shared}");
             }
-            assert_eq!(frames.point(arm.upper, Vec3::X), None);
+            assert_eq!(frames.frame(arm.upper), None);
         }
     }
 }

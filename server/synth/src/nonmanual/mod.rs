@@ -167,19 +167,9 @@ impl NonmanualRig {
 
     /// Adds the nonmanuals of `doc` to `clip` (made by manual synthesis of the same document
     /// on this avatar, with `failures` the signs it skipped); returns what it could not do
-    /// for this document (the caller reports it).
+    /// for this document (the caller reports it). Keyed at `key_rate` keys per second
+    /// (synthesis passes the clip's frame rate).
     pub fn apply(
-        &self,
-        clip: &mut Clip,
-        doc: &Document,
-        failures: &[SignFailure],
-    ) -> NonmanualReport {
-        self.apply_at(clip, doc, failures, self.settings.key_rate)
-    }
-
-    /// [`NonmanualRig::apply`] keyed at `key_rate` keys per second (synthesis passes the
-    /// clip's frame rate).
-    pub fn apply_at(
         &self,
         clip: &mut Clip,
         doc: &Document,
