@@ -274,6 +274,7 @@ fn key(
     let mut local = sk.bind.clone();
     let mut poses = [rig.wait[0].clone(), rig.wait[1].clone()];
     let mut pool = Vec::new();
+    let mut steady = [None, None];
     let arms =
         [Hand::Dominant, Hand::Nondominant].map(|h| crate::ik::Prepared::new(sk, &rig.rest, h));
     for (i, &t) in source.iter().enumerate().skip(reused) {
@@ -281,13 +282,22 @@ fn key(
         for hand in [Hand::Dominant, Hand::Nondominant] {
             let h = hand.index();
             let pose = &mut poses[h];
-            motion::eval_items_into(&tl.hands[h], t, &rig.wait[h], pose, &mut pool);
+            let fingers_written = motion::eval_items_keyed(
+                &tl.hands[h],
+                t,
+                &rig.wait[h],
+                pose,
+                &mut pool,
+                &mut steady[h],
+            );
             let arm = &sk.arms[h];
             let ap = arms[h].solve(pose.wrist, pose.rot);
             local[arm.upper] = ap.upper;
             local[arm.lower] = ap.lower;
             local[arm.wrist] = ap.wrist;
-            fingers[h].push(i, &pose.fingers);
+            if fingers_written {
+                fingers[h].push(i, &pose.fingers);
+            }
             at[h] = pose.wrist;
         }
         for (k, &j) in driven.iter().enumerate() {

@@ -225,14 +225,27 @@ impl Item {
 
     /// [`Item::eval`] into `out`, reusing its finger buffer (keying evaluates every key).
     pub fn eval_into(&self, t: f32, out: &mut HandPose) {
-        self.eval_in(t, out, &mut Vec::new());
+        self.eval_in(t, out, &mut Vec::new(), true);
+    }
+
+    /// Whether the item leaves the fingers as they are at its start throughout: a stroke that
+    /// keeps its handshape without finger play, parallel parts that all do.
+    fn fixed_fingers(&self) -> bool {
+        match self {
+            Item::Stroke(s) => {
+                s.fingers == FingerChange::Keep && !matches!(s.path, Path::Fingers { .. })
+            }
+            Item::Par { keeps_fingers, .. } => keeps_fingers.iter().all(|&k| k),
+            Item::Reversed { .. } => false,
+        }
     }
 
     /// `pool` holds spare poses for parallel parts, so that nested items allocate nothing
-    /// once it is warm.
-    fn eval_in(&self, t: f32, out: &mut HandPose, pool: &mut Vec<HandPose>) {
+    /// once it is warm. Without `fingers`, `out.fingers` is left as it is (the caller knows
+    /// they have not changed, or does not need them).
+    fn eval_in(&self, t: f32, out: &mut HandPose, pool: &mut Vec<HandPose>, fingers: bool) {
         match self {
-            Item::Stroke(s) => s.eval_into(t, out),
+            Item::Stroke(s) => s.eval_in(t, out, fingers),
             Item::Reversed { t0, t1, items } => match (items.first(), items.last()) {
                 (Some(first), Some(last)) => {
                     // The items' own span, played backwards over [t0, t1].
@@ -243,12 +256,14 @@ impl Item {
                         1.0
                     };
                     // `items` is not empty, so no pose before it is needed.
-                    eval_items_in(items, b - u * (b - a), None, out, pool);
+                    eval_items_in(items, b - u * (b - a), None, out, pool, fingers);
                 }
                 _ => {
                     out.wrist = Vec3::ZERO;
                     out.rot = Quat::IDENTITY;
-                    out.fingers.clear();
+                    if fingers {
+                        out.fingers.clear();
+                    }
                 }
             },
             Item::Par {
@@ -257,15 +272,17 @@ impl Item {
                 keeps_fingers,
                 ..
             } => {
-                copy_pose(out, start);
+                copy_pose(out, start, fingers);
                 let inv = start.rot.inverse();
                 let mut p = pool.pop().unwrap_or_else(empty_pose);
                 for (part, &keeps) in parts.iter().zip(keeps_fingers) {
-                    eval_items_in(part, t, Some(start), &mut p, pool);
+                    // A part that leaves the handshape as it started changes no finger: its
+                    // fingers are not even evaluated.
+                    let changes_fingers = fingers && !keeps;
+                    eval_items_in(part, t, Some(start), &mut p, pool, changes_fingers);
                     out.wrist += p.wrist - start.wrist;
                     out.rot = (p.rot * inv) * out.rot;
-                    // A part that leaves the handshape as it started changes no finger.
-                    if !keeps && p.fingers != start.fingers {
+                    if changes_fingers && p.fingers != start.fingers {
                         for ((f, pf), sf) in
                             out.fingers.iter_mut().zip(&p.fingers).zip(&start.fingers)
                         {
@@ -301,31 +318,63 @@ fn empty_pose() -> HandPose {
     }
 }
 
-/// `*out = src.clone()` keeping `out`'s finger buffer.
-fn copy_pose(out: &mut HandPose, src: &HandPose) {
+/// `*out = src.clone()` keeping `out`'s finger buffer (and its fingers without `fingers`).
+fn copy_pose(out: &mut HandPose, src: &HandPose, fingers: bool) {
     out.wrist = src.wrist;
     out.rot = src.rot;
-    out.fingers.clear();
-    out.fingers.extend_from_slice(&src.fingers);
+    if fingers {
+        out.fingers.clear();
+        out.fingers.extend_from_slice(&src.fingers);
+    }
 }
 
 /// The pose of a list of contiguous items at `t` (`before` until the first item starts).
 pub fn eval_items(items: &[Item], t: f32, before: &HandPose) -> HandPose {
     let mut out = empty_pose();
-    eval_items_into(items, t, before, &mut out, &mut Vec::new());
+    eval_items_in(items, t, Some(before), &mut out, &mut Vec::new(), true);
     out
 }
 
-/// [`eval_items`] into `out` (its finger buffer reused), with `pool` as spare poses for
-/// parallel parts (keep it between calls).
-pub fn eval_items_into(
+/// [`eval_items`] into `out` one key after another (its finger buffer reused, `pool` as
+/// spare poses for parallel parts, kept between calls): `steady` (keep it between the keys of one
+/// timeline, `None` at first) remembers the item in force at the last key when it leaves the
+/// fingers as they are, so that while it lasts they are neither copied nor compared again.
+/// Returns whether `out.fingers` was written; if not, it holds the last key's fingers, which
+/// are the fingers at `t`.
+pub fn eval_items_keyed(
     items: &[Item],
     t: f32,
     before: &HandPose,
     out: &mut HandPose,
     pool: &mut Vec<HandPose>,
-) {
-    eval_items_in(items, t, Some(before), out, pool);
+    steady: &mut Option<usize>,
+) -> bool {
+    let Some((i, it, at)) = active(items, t) else {
+        // No item: `before` throughout (index 0 stands for it).
+        let write = *steady != Some(0);
+        copy_pose(out, before, write);
+        *steady = Some(0);
+        return write;
+    };
+    let fixed = it.fixed_fingers();
+    let write = !(fixed && *steady == Some(i));
+    it.eval_in(at, out, pool, write);
+    *steady = fixed.then_some(i);
+    write
+}
+
+/// The item of `items` in force at `t`, its index and the time it is evaluated at (its
+/// start before it begins, its end after it ends).
+fn active(items: &[Item], t: f32) -> Option<(usize, &Item, f32)> {
+    let first = items.first()?;
+    if t <= first.start() {
+        return Some((0, first, first.start()));
+    }
+    let i = items
+        .partition_point(|it| it.start() <= t)
+        .saturating_sub(1);
+    let it = items.get(i)?;
+    Some((i, it, t.min(it.end())))
 }
 
 fn eval_items_in(
@@ -334,21 +383,15 @@ fn eval_items_in(
     before: Option<&HandPose>,
     out: &mut HandPose,
     pool: &mut Vec<HandPose>,
+    fingers: bool,
 ) {
-    let Some(first) = items.first() else {
-        match before {
-            Some(b) => copy_pose(out, b),
+    match active(items, t) {
+        Some((_, it, at)) => it.eval_in(at, out, pool, fingers),
+        None => match before {
+            Some(b) => copy_pose(out, b, fingers),
             None => *out = empty_pose(),
-        }
-        return;
-    };
-    if t <= first.start() {
-        first.eval_in(first.start(), out, pool);
-        return;
+        },
     }
-    let i = items.partition_point(|it| it.start() <= t);
-    let it = &items[i.saturating_sub(1)];
-    it.eval_in(t.min(it.end()), out, pool);
 }
 
 /// The pose at the end of a list of items.
@@ -393,6 +436,11 @@ impl Stroke {
 
     /// [`Stroke::eval`] into `out`, reusing its finger buffer.
     pub fn eval_into(&self, t: f32, out: &mut HandPose) {
+        self.eval_in(t, out, true);
+    }
+
+    /// [`Stroke::eval_into`], leaving `out.fingers` as it is without `fingers`.
+    fn eval_in(&self, t: f32, out: &mut HandPose, fingers: bool) {
         let span = self.t1 - self.t0;
         let u = if span > 1e-6 {
             ((t - self.t0) / span).clamp(0.0, 1.0)
@@ -402,20 +450,26 @@ impl Stroke {
         let s = self.profile.at(u);
         let mut wrist = self.from.wrist.lerp(self.to.wrist, s);
         let mut rot = nlerp(self.from.rot, self.to.rot, s);
-        out.fingers.clear();
-        match &self.fingers {
-            // A copy, not one blend per finger joint per key (the blend of equal rotations
-            // differs from them by rounding only).
-            FingerChange::Keep => out.fingers.extend_from_slice(&self.from.fingers),
-            FingerChange::Blend(delta) => out.fingers.extend(
-                self.from
-                    .fingers
-                    .iter()
-                    .zip(delta)
-                    .map(|(&a, &d)| (a + d * s).normalize()),
-            ),
+        if fingers {
+            out.fingers.clear();
+            match &self.fingers {
+                // A copy, not one blend per finger joint per key (the blend of equal rotations
+                // differs from them by rounding only).
+                FingerChange::Keep => out.fingers.extend_from_slice(&self.from.fingers),
+                FingerChange::Blend(delta) => out.fingers.extend(
+                    self.from
+                        .fingers
+                        .iter()
+                        .zip(delta)
+                        .map(|(&a, &d)| (a + d * s).normalize()),
+                ),
+            }
         }
-        let fingers = &mut out.fingers;
+        let played = if fingers {
+            &mut out.fingers[..]
+        } else {
+            &mut []
+        };
         match &self.path {
             Path::Line => {}
             Path::Arc { bulge } => wrist += *bulge * (4.0 * s * (1.0 - s)),
@@ -461,7 +515,7 @@ impl Stroke {
                     // Successive fingers lag by a fraction of a cycle.
                     let lag = k as f32 / n * 0.5 / cycles.max(0.5);
                     let a = oscillation((u - lag).max(0.0), *amp1, *amp2, *cycles);
-                    if let Some(f) = fingers.get_mut(*j) {
+                    if let Some(f) = played.get_mut(*j) {
                         *f *= Quat::from_axis_angle(*axis, a);
                     }
                 }
@@ -1855,5 +1909,85 @@ mod tests {
         let mut held = s.clone();
         held.set_to(pose(a.clone()));
         assert_eq!(held.eval(0.5).fingers, a);
+    }
+
+    /// Keyed evaluation skips the fingers only while the item in force leaves them as they
+    /// were: at every key the pose equals plain evaluation, across kept and changed
+    /// handshapes, finger play, parallel parts that keep or change the fingers, a reversed
+    /// list, before the first item and after the last.
+    #[test]
+    fn keyed_evaluation_gives_the_pose_of_plain_evaluation_at_every_key() {
+        let hand = |x: f32, fingers: &[f32]| HandPose {
+            wrist: Vec3::new(x, 0.1, 0.2),
+            rot: Quat::from_rotation_y(x),
+            fingers: fingers.iter().map(|&a| Quat::from_rotation_z(a)).collect(),
+        };
+        let stroke = |t0: f32, t1: f32, from: &HandPose, to: &HandPose, path: Path| {
+            Item::Stroke(Stroke::new(
+                t0,
+                t1,
+                from.clone(),
+                to.clone(),
+                path,
+                Profile::Smooth,
+            ))
+        };
+        let (a, b, c) = (
+            hand(0.0, &[0.1, 0.2]),
+            hand(0.3, &[0.1, 0.2]),
+            hand(0.5, &[0.9, -0.4]),
+        );
+        let play = Path::Fingers {
+            joints: vec![(1, Vec3::X)],
+            amp1: 0.3,
+            amp2: -0.2,
+            cycles: 2.0,
+        };
+        let items = [
+            stroke(0.1, 0.3, &a, &b, Path::Line),
+            stroke(0.3, 0.5, &b, &b, Path::Line),
+            stroke(0.5, 0.7, &b, &c, Path::Line),
+            stroke(0.7, 0.9, &c, &c, play),
+            Item::par(
+                0.9,
+                1.1,
+                c.clone(),
+                vec![
+                    vec![stroke(0.9, 1.1, &c, &b, Path::Line)],
+                    vec![stroke(0.9, 1.1, &c, &hand(0.1, &[0.9, -0.4]), Path::Line)],
+                ],
+            ),
+            Item::par(
+                1.1,
+                1.3,
+                c.clone(),
+                vec![vec![stroke(
+                    1.1,
+                    1.3,
+                    &c,
+                    &hand(0.2, &[0.9, -0.4]),
+                    Path::Line,
+                )]],
+            ),
+            Item::Reversed {
+                t0: 1.3,
+                t1: 1.5,
+                items: vec![stroke(1.3, 1.5, &c, &a, Path::Line)],
+            },
+            stroke(1.5, 1.7, &a, &a, Path::Line),
+        ];
+        for list in [&items[..], &items[..0]] {
+            let (mut out, mut pool, mut steady) = (empty_pose(), Vec::new(), None);
+            let mut skipped = 0;
+            for k in 0..=45 {
+                let t = k as f32 / 25.0;
+                if !eval_items_keyed(list, t, &a, &mut out, &mut pool, &mut steady) {
+                    skipped += 1;
+                }
+                assert_eq!(out, eval_items(list, t, &a), "t {t}");
+            }
+            // Holds, the start before the first item and the end after the last are skipped.
+            assert!(skipped > 10, "{skipped} keys skipped");
+        }
     }
 }
