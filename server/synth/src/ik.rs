@@ -125,6 +125,34 @@ impl Prepared {
     }
 }
 
+/// A [`Prepared`] arm solved target after target, as keying does: a target that repeats the
+/// last one (a hand held still, the rest before a sign, a handshape change in place — a sixth
+/// of the corpus's keys) gives the last pose again without solving.
+#[derive(Debug, Clone, Copy)]
+pub struct Held {
+    arm: Prepared,
+    last: Option<(Vec3, Quat, ArmPose)>,
+}
+
+impl Held {
+    pub fn new(arm: Prepared) -> Self {
+        Self { arm, last: None }
+    }
+
+    /// [`Prepared::solve`], or the last pose when the target repeats exactly.
+    pub fn solve(&mut self, wrist_target: Vec3, hand_rot: Quat) -> ArmPose {
+        if let Some((w, r, pose)) = self.last
+            && w == wrist_target
+            && r == hand_rot
+        {
+            return pose;
+        }
+        let pose = self.arm.solve(wrist_target, hand_rot);
+        self.last = Some((wrist_target, hand_rot, pose));
+        pose
+    }
+}
+
 /// Where the elbow prefers to point: down, a little outwards and backwards.
 fn elbow_pole(hand: Hand) -> Vec3 {
     Vec3::new(0.35 * hand.outward(), -1.0, -0.25).normalize()
@@ -150,4 +178,41 @@ pub fn wrist_position(sk: &Skeleton, rest: &World, arm: &Arm, pose: &ArmPose) ->
     let elbow = rest.pos[arm.upper] + ru * sk.offsets[arm.lower];
     let rl = ru * pose.lower;
     elbow + rl * sk.offsets[arm.wrist]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Solving target after target gives what solving each afresh gives, when targets repeat,
+    /// change, come back, and when only the hand rotation changes.
+    #[test]
+    fn held_solves_give_the_pose_of_fresh_solves() {
+        let sk = crate::testing::tiny_skeleton();
+        let rest = sk.world(&sk.bind);
+        let prepared = Prepared::new(&sk, &rest, Hand::Dominant);
+        let mut held = Held::new(prepared);
+        let shoulder = rest.pos[sk.arms[0].upper];
+        let (a, b) = (
+            shoulder + Vec3::new(0.1, -0.3, 0.3),
+            shoulder + Vec3::new(-0.1, 0.1, 0.35),
+        );
+        let (r, s) = (Quat::from_rotation_y(0.7), Quat::from_rotation_x(-0.4));
+        for (target, rot) in [
+            (a, r),
+            (a, r),
+            (b, r),
+            (b, r),
+            (b, s),
+            (a, r),
+            (a, s),
+            (a, s),
+        ] {
+            assert_eq!(
+                held.solve(target, rot),
+                prepared.solve(target, rot),
+                "{target} {rot}"
+            );
+        }
+    }
 }

@@ -13,7 +13,7 @@ use glam::{Quat, Vec3};
 use signcast_clip::{BoneTrack, Clip, Curve};
 
 use crate::Rig;
-use crate::motion;
+use crate::motion::{self, KeyChange, KeyCursor};
 use crate::sequence::Timeline;
 use crate::skeleton::Hand;
 
@@ -274,28 +274,31 @@ fn key(
     let mut local = sk.bind.clone();
     let mut poses = [rig.wait[0].clone(), rig.wait[1].clone()];
     let mut pool = Vec::new();
-    let mut steady = [None, None];
-    let arms =
-        [Hand::Dominant, Hand::Nondominant].map(|h| crate::ik::Prepared::new(sk, &rig.rest, h));
+    let mut cursors = [KeyCursor::default(); 2];
+    let mut arms = [Hand::Dominant, Hand::Nondominant]
+        .map(|h| crate::ik::Held::new(crate::ik::Prepared::new(sk, &rig.rest, h)));
     for (i, &t) in source.iter().enumerate().skip(reused) {
         let mut at = [Vec3::ZERO; 2];
         for hand in [Hand::Dominant, Hand::Nondominant] {
             let h = hand.index();
             let pose = &mut poses[h];
-            let fingers_written = motion::eval_items_keyed(
+            let change = motion::eval_items_keyed(
                 &tl.hands[h],
                 t,
                 &rig.wait[h],
                 pose,
                 &mut pool,
-                &mut steady[h],
+                &mut cursors[h],
             );
-            let arm = &sk.arms[h];
-            let ap = arms[h].solve(pose.wrist, pose.rot);
-            local[arm.upper] = ap.upper;
-            local[arm.lower] = ap.lower;
-            local[arm.wrist] = ap.wrist;
-            if fingers_written {
+            // Where nothing changed, `local` and the finger keys hold this key already.
+            if change != KeyChange::None {
+                let arm = &sk.arms[h];
+                let ap = arms[h].solve(pose.wrist, pose.rot);
+                local[arm.upper] = ap.upper;
+                local[arm.lower] = ap.lower;
+                local[arm.wrist] = ap.wrist;
+            }
+            if change == KeyChange::HandAndFingers {
                 fingers[h].push(i, &pose.fingers);
             }
             at[h] = pose.wrist;

@@ -240,6 +240,19 @@ impl Item {
         }
     }
 
+    /// Whether the item's pose is the same throughout: a stroke that stays where it starts.
+    fn held(&self) -> bool {
+        match self {
+            Item::Stroke(s) => {
+                s.fingers == FingerChange::Keep
+                    && s.path == Path::Line
+                    && s.from.wrist == s.to.wrist
+                    && s.from.rot == s.to.rot
+            }
+            Item::Par { .. } | Item::Reversed { .. } => false,
+        }
+    }
+
     /// `pool` holds spare poses for parallel parts, so that nested items allocate nothing
     /// once it is warm. Without `fingers`, `out.fingers` is left as it is (the caller knows
     /// they have not changed, or does not need them).
@@ -335,32 +348,60 @@ pub fn eval_items(items: &[Item], t: f32, before: &HandPose) -> HandPose {
     out
 }
 
+/// What changed in a hand's pose since the last key ([`eval_items_keyed`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum KeyChange {
+    /// Nothing: the pose is the last key's.
+    None,
+    /// Wrist and hand rotation were evaluated again; the fingers are the last key's.
+    Hand,
+    /// The whole pose was evaluated again.
+    HandAndFingers,
+}
+
+/// What [`eval_items_keyed`] remembers between the keys of one timeline.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct KeyCursor {
+    /// The item in force at the last key and the time it was evaluated at (for no items at
+    /// all, index 0 at 0).
+    last: Option<(usize, f32)>,
+}
+
 /// [`eval_items`] into `out` one key after another (its finger buffer reused, `pool` as
-/// spare poses for parallel parts, kept between calls): `steady` (keep it between the keys of one
-/// timeline, `None` at first) remembers the item in force at the last key when it leaves the
-/// fingers as they are, so that while it lasts they are neither copied nor compared again.
-/// Returns whether `out.fingers` was written; if not, it holds the last key's fingers, which
-/// are the fingers at `t`.
+/// spare poses for parallel parts, kept between calls), `cursor` kept between the keys of
+/// one timeline. What cannot have changed since the last key is not evaluated again: nothing
+/// while the same item is evaluated at the same time (before the first item, after the last,
+/// no items) or holds still, the fingers while the item in force leaves them as they were. `out` is left
+/// holding the last key's values there, which are the values at `t`.
 pub fn eval_items_keyed(
     items: &[Item],
     t: f32,
     before: &HandPose,
     out: &mut HandPose,
     pool: &mut Vec<HandPose>,
-    steady: &mut Option<usize>,
-) -> bool {
+    cursor: &mut KeyCursor,
+) -> KeyChange {
+    let last = cursor.last;
     let Some((i, it, at)) = active(items, t) else {
-        // No item: `before` throughout (index 0 stands for it).
-        let write = *steady != Some(0);
-        copy_pose(out, before, write);
-        *steady = Some(0);
-        return write;
+        if last.is_some() {
+            return KeyChange::None;
+        }
+        copy_pose(out, before, true);
+        cursor.last = Some((0, 0.0));
+        return KeyChange::HandAndFingers;
     };
-    let fixed = it.fixed_fingers();
-    let write = !(fixed && *steady == Some(i));
-    it.eval_in(at, out, pool, write);
-    *steady = fixed.then_some(i);
-    write
+    cursor.last = Some((i, at));
+    match last {
+        Some(l) if l == (i, at) || (l.0 == i && it.held()) => KeyChange::None,
+        Some((l, _)) if l == i && it.fixed_fingers() => {
+            it.eval_in(at, out, pool, false);
+            KeyChange::Hand
+        }
+        _ => {
+            it.eval_in(at, out, pool, true);
+            KeyChange::HandAndFingers
+        }
+    }
 }
 
 /// The item of `items` in force at `t`, its index and the time it is evaluated at (its
@@ -448,8 +489,18 @@ impl Stroke {
             1.0
         };
         let s = self.profile.at(u);
-        let mut wrist = self.from.wrist.lerp(self.to.wrist, s);
-        let mut rot = nlerp(self.from.rot, self.to.rot, s);
+        // What does not move is not blended: a blend of equal values differs from them by
+        // rounding, and a hold would tremble by that much.
+        let mut wrist = if self.from.wrist == self.to.wrist {
+            self.from.wrist
+        } else {
+            self.from.wrist.lerp(self.to.wrist, s)
+        };
+        let mut rot = if self.from.rot == self.to.rot {
+            self.from.rot.normalize()
+        } else {
+            nlerp(self.from.rot, self.to.rot, s)
+        };
         if fingers {
             out.fingers.clear();
             match &self.fingers {
@@ -1977,17 +2028,19 @@ mod tests {
             stroke(1.5, 1.7, &a, &a, Path::Line),
         ];
         for list in [&items[..], &items[..0]] {
-            let (mut out, mut pool, mut steady) = (empty_pose(), Vec::new(), None);
-            let mut skipped = 0;
-            for k in 0..=45 {
+            let (mut out, mut pool, mut cursor) = (empty_pose(), Vec::new(), KeyCursor::default());
+            let mut seen = std::collections::HashMap::new();
+            for k in 0..=50 {
                 let t = k as f32 / 25.0;
-                if !eval_items_keyed(list, t, &a, &mut out, &mut pool, &mut steady) {
-                    skipped += 1;
-                }
+                let change = eval_items_keyed(list, t, &a, &mut out, &mut pool, &mut cursor);
+                *seen.entry(change).or_insert(0) += 1;
                 assert_eq!(out, eval_items(list, t, &a), "t {t}");
             }
-            // Holds, the start before the first item and the end after the last are skipped.
-            assert!(skipped > 10, "{skipped} keys skipped");
+            // In holds, before the first item and after the last nothing is evaluated again;
+            // while the handshape is kept the fingers are not.
+            let skipped = |c| seen.get(&c).copied().unwrap_or(0);
+            assert!(skipped(KeyChange::None) >= 10, "{seen:?}");
+            assert!(list.is_empty() || skipped(KeyChange::Hand) >= 5, "{seen:?}");
         }
     }
 }
