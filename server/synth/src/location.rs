@@ -453,12 +453,30 @@ pub fn hand_sites(loc: &HandLocation) -> Vec<String> {
             HandSite::Midjoint => per_digit(&format!("J2-{pd}")),
             HandSite::Base => per_digit(&format!("J1-{pd}")),
             HandSite::Side => per_digit("B2-R"),
-            HandSite::Upperarm => vec![format!("A-xU{}", arm_face(loc.side))],
-            HandSite::Elbow => vec![format!("A-xE{}", arm_face(loc.side))],
+            HandSite::Upperarm => vec![arm_site_name('U', loc.side)],
+            HandSite::Elbow => vec![arm_site_name('E', loc.side)],
             HandSite::Elbowinside => vec!["A-xEF".into()],
-            HandSite::Lowerarm => vec![format!("A-xL{}", arm_face(loc.side))],
+            HandSite::Lowerarm => vec![arm_site_name('L', loc.side)],
         },
     }
+}
+
+/// The site name (with `x` for the arm's side letter) of an arm site used as a body location,
+/// on the face its side names (as for the arm sites of a hand location); `None` for a site
+/// that is not on the arm.
+pub fn arm_site(site: BodySite, side: Option<Side>) -> Option<String> {
+    Some(match site {
+        BodySite::Upperarm => arm_site_name('U', side),
+        BodySite::Elbow => arm_site_name('E', side),
+        BodySite::Elbowinside => "A-xEF".into(),
+        BodySite::Lowerarm => arm_site_name('L', side),
+        _ => return None,
+    })
+}
+
+/// `A-x` + the part of the arm (`U`pper arm, `E`lbow, `L`ower arm) + the face of `side`.
+fn arm_site_name(part: char, side: Option<Side>) -> String {
+    format!("A-x{part}{}", arm_face(side))
 }
 
 fn arm_face(side: Option<Side>) -> &'static str {

@@ -239,6 +239,16 @@ fn plan_manual(
             } else {
                 init[1] = pose_at(&pn, &body_point(&neutral, Hand::Nondominant, true), 1);
             }
+            // A site of the arm is on the other arm, where the other hand has put it.
+            if let SimpleLocation::BodyArm(b) = dominant
+                && let Some(point) = other_arm_site(rig, b, &init[1])
+            {
+                let hand_point = match &b.hand_site {
+                    Some(hs) => HandPoint::Sites(location::hand_sites(hs)),
+                    None => HandPoint::Palm,
+                };
+                init[0] = pose_at(&pd, &Target { point, hand_point }, 0);
+            }
             if let SimpleLocation::Hand(hl) = dominant
                 && let Some(facing) = site_facing(hl, &init[1], rig.sk.arms[1].palm_local)
             {
@@ -640,6 +650,23 @@ fn site_facing(
         _ => return None,
     };
     (v != Vec3::ZERO).then_some(v)
+}
+
+/// Where an arm site of a body location (`upperarm`, `elbow`, `elbowinside`, `lowerarm`) is:
+/// on the non-dominant arm, with that hand in `pose` (the dominant hand cannot reach its own;
+/// measured on `COMPUTER_B` in loc2021_welkom-ngt, 37 cm off when taken as a place beside the
+/// body).
+fn other_arm_site(rig: &Rig, b: &BodyLocation, pose: &HandPose) -> Option<Vec3> {
+    let name = location::arm_site(b.location?, b.side)?;
+    let name = location::for_hand(&[name], Hand::Nondominant).pop()?;
+    let sk = &rig.sk;
+    let arm = &sk.arms[Hand::Nondominant.index()];
+    let ap = crate::ik::solve(sk, &rig.rest, Hand::Nondominant, pose.wrist, pose.rot);
+    let mut local = sk.bind.clone();
+    local[arm.upper] = ap.upper;
+    local[arm.lower] = ap.lower;
+    local[arm.wrist] = ap.wrist;
+    sk.site_world(&sk.world(&local), &name)
 }
 
 fn hand_site_world(p: &Planner<'_>, pose: &HandPose, names: &[String], cfg: &HandConfig) -> Vec3 {

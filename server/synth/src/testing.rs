@@ -97,6 +97,8 @@ pub fn tiny_asd() -> Asd {
             Vec3::new(0.04, 0.0, 0.0),
             Quat::IDENTITY,
         );
+        // The outer face of the lower arm, half way along it.
+        arm_sites.push((format!("A-{c}LO"), lra, Vec3::new(sx * 0.03, 0.0, 0.14)));
         arm_sites.push((format!("H-{c}P"), wri, Vec3::new(0.05, -0.02, 0.0)));
         arm_sites.push((format!("H-{c}D"), wri, Vec3::new(0.05, 0.02, 0.0)));
         arm_sites.push((format!("H-{c}2-TIP"), if3, Vec3::new(0.02, 0.0, 0.0)));

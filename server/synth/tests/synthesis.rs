@@ -221,3 +221,40 @@ fn no_wrist_jumps_between_frames() {
         last = Some(w);
     }
 }
+
+/// A body location on the arm is on the other arm (the dominant hand cannot reach its own):
+/// with the non-dominant hand in front of the chest, the dominant palm goes to the site on
+/// that lower arm, not to a place beside the body at chest height.
+#[test]
+fn an_arm_site_of_the_dominant_hand_is_on_the_other_arm() {
+    let rig = rig();
+    let sigml = br#"<sigml><hamgestural_sign gloss="ON_ARM"><sign_manual>
+        <split_handconfig>
+          <handconfig handshape="flat"/>
+          <handconfig handshape="flat"/>
+        </split_handconfig>
+        <split_handconfig>
+          <handconfig extfidir="o" palmor="l"/>
+          <handconfig extfidir="or" palmor="d"/>
+        </split_handconfig>
+        <split_location>
+          <location_bodyarm location="lowerarm" side="right_beside" contact="touch"/>
+          <location_bodyarm location="chest"/>
+        </split_location>
+      </sign_manual></hamgestural_sign></sigml>"#;
+    let parsed = signcast_sigml::parse(sigml);
+    assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
+    let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
+    assert!(s.failures.is_empty(), "{:?}", s.failures);
+    let span = &s.clip.signs[0];
+    // The held posture, after the transition into it.
+    let pose = s.clip.sample(span.end - 0.02);
+    let w = rig.sk.world(&pose.rotations);
+    let palm = rig.sk.site_world(&w, "H-RP").unwrap();
+    let arm_site = rig.sk.site_world(&w, "A-LLO").unwrap();
+    assert!(
+        (palm - arm_site).length() < 0.03,
+        "palm {palm} is {:.3} m from the other lower arm's site {arm_site}",
+        (palm - arm_site).length()
+    );
+}
