@@ -488,8 +488,22 @@ fn arm_face(side: Option<Side>) -> &'static str {
     }
 }
 
-/// Names with the side letter filled in for `hand`.
-pub fn for_hand(names: &[String], hand: Hand) -> Vec<String> {
-    let c = hand.letter().to_string();
-    names.iter().map(|n| n.replacen('x', &c, 1)).collect()
+/// `f` of a site name with its first `x` made the side letter of `hand`, spelt out on the
+/// stack (hand and arm site names are short); a name without `x` is passed as it is.
+pub fn with_side<R>(name: &str, hand: Hand, f: impl FnOnce(&str) -> R) -> R {
+    let Some(i) = name.find('x') else {
+        return f(name);
+    };
+    let mut buf = [0u8; 24];
+    if let Some(out) = buf.get_mut(..name.len()) {
+        out.copy_from_slice(name.as_bytes());
+        if let Some(b) = out.get_mut(i) {
+            *b = hand.letter() as u8;
+        }
+        // An ASCII letter in place of an ASCII letter: still UTF-8.
+        if let Ok(s) = std::str::from_utf8(out) {
+            return f(s);
+        }
+    }
+    f(&name.replacen('x', &hand.letter().to_string(), 1))
 }

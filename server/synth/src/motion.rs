@@ -1083,8 +1083,7 @@ impl Planner<'_> {
                             // As for a sign's first constellation: the first site is on the
                             // other hand.
                             let other = eval_items(partner, t1, &st.pose);
-                            let names =
-                                location::for_hand(&location::hand_sites(a), Hand::Nondominant);
+                            let names = location::hand_sites(a);
                             let gap = if c.contact
                                 == Some(signcast_sigml::document::HandContact::Close)
                             {
@@ -1593,27 +1592,11 @@ impl Planner<'_> {
 
     /// A point of the hand in the wrist frame, with the given finger rotations.
     pub fn hand_point_local(&self, hp: &HandPoint, fingers: &[Quat], cfg: &HandConfig) -> Vec3 {
-        let names: Vec<String> = match hp {
-            HandPoint::Palm => vec!["H-xP".into()],
-            HandPoint::Default => default_hand_point(cfg),
-            HandPoint::Sites(s) => s.clone(),
-        };
-        let names = location::for_hand(&names, self.hand);
-        let arm = &self.sk.arms[self.hand.index()];
-        let mut local = self.sk.bind.clone();
-        for (&j, &q) in arm.fingers.iter().zip(fingers) {
-            if let Some(slot) = local.get_mut(j) {
-                *slot = q;
-            }
+        match hp {
+            HandPoint::Palm => sites_local(self.sk, self.hand, fingers, &[PALM]),
+            HandPoint::Default => sites_local(self.sk, self.hand, fingers, default_hand_point(cfg)),
+            HandPoint::Sites(s) => sites_local(self.sk, self.hand, fingers, s),
         }
-        let pts: Vec<Vec3> = names
-            .iter()
-            .filter_map(|n| self.sk.site_in_frame(&local, arm.wrist, n))
-            .collect();
-        if pts.is_empty() {
-            return Vec3::ZERO;
-        }
-        pts.iter().copied().sum::<Vec3>() / pts.len() as f32
     }
 
     /// How far the hand reaches along `dir` from its wrist (the largest projection of any of
@@ -1660,45 +1643,73 @@ impl Planner<'_> {
     }
 
     fn palm_world(&self, pose: &HandPose) -> Vec3 {
-        pose.wrist
-            + pose.rot
-                * self.hand_point_local(&HandPoint::Palm, &pose.fingers, &HandConfig::default())
+        pose.wrist + pose.rot * sites_local(self.sk, self.hand, &pose.fingers, &[PALM])
     }
 }
 
-/// World position of named sites (side letter filled in) of `hand` in `pose`, averaged.
-pub fn hand_point_world(sk: &Skeleton, hand: Hand, pose: &HandPose, names: &[String]) -> Vec3 {
-    let arm = &sk.arms[hand.index()];
-    let mut local = sk.bind.clone();
-    for (&j, &q) in arm.fingers.iter().zip(&pose.fingers) {
-        if let Some(slot) = local.get_mut(j) {
-            *slot = q;
+/// World position of named sites of `hand` in `pose` (`x` for the side letter, or already
+/// filled in), averaged.
+pub fn hand_point_world<S: AsRef<str>>(
+    sk: &Skeleton,
+    hand: Hand,
+    pose: &HandPose,
+    names: &[S],
+) -> Vec3 {
+    pose.wrist + pose.rot * sites_local(sk, hand, &pose.fingers, names)
+}
+
+/// The palm centre of a hand (`x` for the side letter).
+const PALM: &str = "H-xP";
+
+/// The average of named sites of `hand` (`x` standing for the side letter, or already filled
+/// in) in its wrist frame, the finger joints posed by `fingers`; zero when none is known.
+fn sites_local<S: AsRef<str>>(sk: &Skeleton, hand: Hand, fingers: &[Quat], names: &[S]) -> Vec3 {
+    let mut sum = Vec3::ZERO;
+    let mut n = 0usize;
+    for name in names {
+        let p = location::with_side(name.as_ref(), hand, |site| {
+            site_in_wrist(sk, hand, fingers, site)
+        });
+        if let Some(p) = p {
+            sum += p;
+            n += 1;
         }
     }
-    let pts: Vec<Vec3> = names
-        .iter()
-        .filter_map(|n| sk.site_in_frame(&local, arm.wrist, n))
-        .collect();
-    let p = if pts.is_empty() {
-        Vec3::ZERO
-    } else {
-        pts.iter().copied().sum::<Vec3>() / pts.len() as f32
-    };
-    pose.wrist + pose.rot * p
+    if n == 0 {
+        return Vec3::ZERO;
+    }
+    sum / n as f32
+}
+
+/// A site of `hand` in its wrist frame, the finger joints posed by `fingers` and the others in
+/// bind pose: [`Skeleton::site_in_frame`] without building a whole pose for the few joints on
+/// the site's chain.
+fn site_in_wrist(sk: &Skeleton, hand: Hand, fingers: &[Quat], name: &str) -> Option<Vec3> {
+    let arm = &sk.arms[hand.index()];
+    let (mut j, mut p) = sk.site(name)?;
+    while j != arm.wrist {
+        let q = match arm.fingers.iter().zip(fingers).find(|(f, _)| **f == j) {
+            Some((_, q)) => *q,
+            None => *sk.bind.get(j)?,
+        };
+        p = *sk.offsets.get(j)? + q * p;
+        j = (*sk.parents.get(j)?)?;
+    }
+    Some(p)
 }
 
 /// The handshape's own contact point: the index tip for pointing shapes, between thumb and
 /// index tips for pinches, the thumb tip for a cee, the palm centre otherwise (measured on
 /// Animgen's output for sites on the face).
-pub fn default_hand_point(cfg: &HandConfig) -> Vec<String> {
+pub fn default_hand_point(cfg: &HandConfig) -> &'static [&'static str] {
     use signcast_sigml::document::Handshape as H;
     match cfg.handshape {
-        Some(H::Finger2) | Some(H::Finger23) | Some(H::Finger23Spread) => vec!["H-x2-TIP".into()],
-        Some(H::Cee12) | Some(H::Cee12Open) => vec!["H-x1-TIP".into()],
+        Some(H::Finger2) | Some(H::Finger23) | Some(H::Finger23Spread) => &["H-x2-TIP"],
+        Some(H::Cee12) | Some(H::Cee12Open) => &["H-x1-TIP"],
         Some(H::Pinch12) | Some(H::Pinch12Open) | Some(H::PinchAll) | Some(H::CeeAll) => {
-            vec!["H-x1-TIP".into(), "H-x2-TIP".into()]
+            &["H-x1-TIP", "H-x2-TIP"]
         }
-        _ => vec!["H-xP".into()],
+        _ => &[PALM],
     }
 }
 

@@ -266,12 +266,8 @@ fn plan_manual(
                     Some(HandContact::Close) => 0.1,
                     _ => 0.21,
                 };
-                let palm = hand_site_world(
-                    &pn,
-                    &init[1],
-                    &location::for_hand(&["H-xP".to_string()], Hand::Nondominant),
-                    &cfg[1],
-                );
+                let palm =
+                    motion::hand_point_world(&rig.sk, Hand::Nondominant, &init[1], &["H-xP"]);
                 init[0] = pose_at(
                     &pd,
                     &Target {
@@ -293,8 +289,8 @@ fn plan_manual(
                 },
                 1,
             );
-            let site_names = location::for_hand(&location::hand_sites(hl), Hand::Nondominant);
-            let p = hand_site_world(&pn, &init[1], &site_names, &cfg[1]);
+            let sites = location::hand_sites(hl);
+            let p = motion::hand_point_world(&rig.sk, Hand::Nondominant, &init[1], &sites);
             let hp = hl.hand_site.as_ref().map_or(HandPoint::Default, |h| {
                 HandPoint::Sites(location::hand_sites(h))
             });
@@ -347,8 +343,7 @@ fn plan_manual(
                         rot: rot[1],
                         fingers: fingers[1].clone(),
                     };
-                    let nnames = location::for_hand(&nsite, Hand::Nondominant);
-                    let p = hand_site_world(&pn, &init[1], &nnames, &cfg[1])
+                    let p = motion::hand_point_world(&rig.sk, Hand::Nondominant, &init[1], &nsite)
                         + Vec3::new(-gap, 0.0, 0.0);
                     init[0] = pose_at(
                         &pd,
@@ -658,7 +653,6 @@ fn site_facing(
 /// body).
 fn other_arm_site(rig: &Rig, b: &BodyLocation, pose: &HandPose) -> Option<Vec3> {
     let name = location::arm_site(b.location?, b.side)?;
-    let name = location::for_hand(&[name], Hand::Nondominant).pop()?;
     let sk = &rig.sk;
     let arm = &sk.arms[Hand::Nondominant.index()];
     let ap = crate::ik::solve(sk, &rig.rest, Hand::Nondominant, pose.wrist, pose.rot);
@@ -666,13 +660,8 @@ fn other_arm_site(rig: &Rig, b: &BodyLocation, pose: &HandPose) -> Option<Vec3> 
     local[arm.upper] = ap.upper;
     local[arm.lower] = ap.lower;
     local[arm.wrist] = ap.wrist;
-    sk.site_world(&sk.world(&local), &name)
-}
-
-fn hand_site_world(p: &Planner<'_>, pose: &HandPose, names: &[String], cfg: &HandConfig) -> Vec3 {
-    // `names` already carry the side letter; hand_point_local fills in `x` only.
-    let local = p.hand_point_local(&HandPoint::Sites(names.to_vec()), &pose.fingers, cfg);
-    pose.wrist + pose.rot * local
+    let world = sk.world(&local);
+    location::with_side(&name, Hand::Nondominant, |n| sk.site_world(&world, n))
 }
 
 /// The rest posture from config's `<waitgesture>`: its hand configuration and location read
@@ -772,7 +761,7 @@ pub fn wait_posture(
 /// Whether the handshape's own contact point is its palm centre (a flat or closed hand rather
 /// than a pointing or pinching one).
 fn ends_on_palm(cfg: &HandConfig) -> bool {
-    matches!(motion::default_hand_point(cfg).as_slice(), [p] if p == "H-xP")
+    matches!(motion::default_hand_point(cfg), ["H-xP"])
 }
 
 /// The point of each hand that a constellation without sites puts at its location: the
@@ -780,7 +769,7 @@ fn ends_on_palm(cfg: &HandConfig) -> bool {
 /// height and depth, `tuesday`, `everyyear`, `nextyear`, `classroom` closer), but the palm for
 /// a hand whose point is the thumb tip alone (`confuse` has its cee12 palms there).
 fn pair_point(cfg: &HandConfig) -> HandPoint {
-    if matches!(motion::default_hand_point(cfg).as_slice(), [p] if p == "H-x1-TIP") {
+    if matches!(motion::default_hand_point(cfg), ["H-x1-TIP"]) {
         HandPoint::Palm
     } else {
         HandPoint::Default
