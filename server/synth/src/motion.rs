@@ -925,7 +925,7 @@ impl Planner<'_> {
                     parts.push(items);
                 }
                 let item = Item::par(t0, t1.max(t0 + 1e-3), start, parts);
-                st.pose = item.eval(t1);
+                item.eval_into(t1, &mut st.pose);
                 st.cfg = cfg;
                 out.push(item);
             }
@@ -1025,10 +1025,13 @@ impl Planner<'_> {
                 // nested target, as in `boat`) is what this target's own configuration
                 // builds on.
                 let (sub, inner) = self.plan_on_copy(motion, st, t0);
-                let inner_end = sub.pose.clone();
-                let inner_changed = sub.cfg != st.cfg;
-                let home = sub.place.or(self.home);
-                let mut cfg = sub.cfg;
+                let State {
+                    pose: inner_end,
+                    mut cfg,
+                    place: sub_place,
+                } = sub;
+                let inner_changed = cfg != st.cfg;
+                let home = sub_place.or(self.home);
                 let mut tmp = cfg.clone();
                 let changed = if self.passive {
                     posture::apply_split_items(&mut tmp, hand_configs, self.hand)
@@ -1185,10 +1188,8 @@ impl Planner<'_> {
                     None => {
                         // Halfway between keeping the wrist and keeping the palm centre.
                         let palm_before = self.palm_world(&inner_end);
-                        let mut p = inner_end.clone();
-                        p.rot = rot;
-                        p.fingers = fingers.clone();
-                        let keep_palm = palm_before - (self.palm_world(&p) - p.wrist);
+                        let palm_after = self.palm_at(inner_end.wrist, rot, &fingers);
+                        let keep_palm = palm_before - (palm_after - inner_end.wrist);
                         inner_end.wrist.lerp(keep_palm, POSTURE_PIVOT)
                     }
                 };
@@ -1217,9 +1218,9 @@ impl Planner<'_> {
                     ),
                 ));
                 let item = Item::par(t0, t1.max(t0 + 1e-3), start, vec![inner, vec![fix_stroke]]);
-                st.pose = item.eval(t1);
+                item.eval_into(t1, &mut st.pose);
                 st.cfg = cfg;
-                st.place = sub.place;
+                st.place = sub_place;
                 if let Some(l) = location
                     && self.pair_middle(l)
                     && let Some(target) = self.target_of(l)
@@ -1277,7 +1278,7 @@ impl Planner<'_> {
             crate::timing::MAX_STEP,
         );
         let s = Stroke::new(t0, t1, st.pose.clone(), to, path, profile);
-        st.pose = s.eval(t1);
+        s.eval_into(t1, &mut st.pose);
         out.push(Item::Stroke(s));
     }
 
@@ -1643,7 +1644,12 @@ impl Planner<'_> {
     }
 
     fn palm_world(&self, pose: &HandPose) -> Vec3 {
-        pose.wrist + pose.rot * sites_local(self.sk, self.hand, &pose.fingers, &[PALM])
+        self.palm_at(pose.wrist, pose.rot, &pose.fingers)
+    }
+
+    /// The palm centre of the hand with its wrist at `wrist`, turned by `rot`.
+    fn palm_at(&self, wrist: Vec3, rot: Quat, fingers: &[Quat]) -> Vec3 {
+        wrist + rot * sites_local(self.sk, self.hand, fingers, &[PALM])
     }
 }
 

@@ -28,7 +28,6 @@ pub struct Timeline {
 struct SignPlan {
     items: [Vec<Item>; 2],
     end_pose: [HandPose; 2],
-    end_cfg: [HandConfig; 2],
     end: f32,
 }
 
@@ -49,24 +48,28 @@ pub fn plan_sign(
         return Ok((Vec::new(), Vec::new(), poses.clone(), end));
     };
     let mut t = start;
-    let mut poses = poses.clone();
     let mut out: [Vec<Item>; 2] = [Vec::new(), Vec::new()];
-    let parts: Vec<&Manual> = if manual.compound.is_empty() {
-        vec![manual]
+    let mut ends: Option<[HandPose; 2]> = None;
+    let parts = if manual.compound.is_empty() {
+        std::slice::from_ref(manual)
     } else {
-        manual.compound.iter().collect()
+        manual.compound.as_slice()
     };
     for m in parts {
-        let plan = plan_manual(rig, m, t, &poses)?;
-        let [a, b] = plan.items;
-        out[0].extend(a);
-        out[1].extend(b);
-        poses = plan.end_pose;
-        let _ = plan.end_cfg;
+        let plan = plan_manual(rig, m, t, ends.as_ref().unwrap_or(poses))?;
+        for (o, items) in out.iter_mut().zip(plan.items) {
+            // The first part's items are taken as they are, not copied.
+            if o.is_empty() {
+                *o = items;
+            } else {
+                o.extend(items);
+            }
+        }
+        ends = Some(plan.end_pose);
         t = plan.end;
     }
     let [a, b] = out;
-    Ok((a, b, poses, t))
+    Ok((a, b, ends.unwrap_or_else(|| poses.clone()), t))
 }
 
 fn split_orients(items: &[HandConfigItem]) -> bool {
@@ -112,9 +115,12 @@ fn plan_manual(
     }
     let literal = [false, !mirror_nd];
     let mirror = [false, mirror_nd];
+    // An idle other hand keeps the wait posture: its own posture is never asked for.
     let rot = [
         posture::hand_rotation(&rig.sk, Hand::Dominant, &cfg[0], false),
-        if mirror[1] && !m.hands.lr_symm {
+        if !nd_active {
+            Quat::IDENTITY
+        } else if mirror[1] && !m.hands.lr_symm {
             posture::hand_rotation_parallel(&rig.sk, Hand::Nondominant, &cfg[1])
         } else {
             posture::hand_rotation(&rig.sk, Hand::Nondominant, &cfg[1], mirror[1])
@@ -122,7 +128,11 @@ fn plan_manual(
     ];
     let fingers = [
         posture::finger_rotations(&rig.shaper, Hand::Dominant, &cfg[0]),
-        posture::finger_rotations(&rig.shaper, Hand::Nondominant, &cfg[1]),
+        if nd_active {
+            posture::finger_rotations(&rig.shaper, Hand::Nondominant, &cfg[1])
+        } else {
+            Vec::new()
+        },
     ];
     let planner = |hand: Hand, partner| {
         make_planner(
@@ -156,12 +166,19 @@ fn plan_manual(
         rot: rot[h],
         fingers: fingers[h].clone(),
     };
-    let mut init: [HandPose; 2] = [rig.wait[0].clone(), rig.wait[1].clone()];
+    // Every location below places the dominant hand, and the other one when it is active.
+    let unplaced = || HandPose {
+        wrist: Vec3::ZERO,
+        rot: Quat::IDENTITY,
+        fingers: Vec::new(),
+    };
+    let mut init: [HandPose; 2] = [unplaced(), unplaced()];
     match &m.location {
         None | Some(Location::Named(_)) => {
-            let t = body_point(&neutral, Hand::Dominant, false);
-            init[0] = pose_at(&pd, &t, 0);
-            if nd_active {
+            if !nd_active {
+                let t = body_point(&neutral, Hand::Dominant, false);
+                init[0] = pose_at(&pd, &t, 0);
+            } else {
                 // Two hands in neutral space stand two columns apart (measured): both hands
                 // in the "at" columns, or a passive hand in the middle with the dominant one
                 // "beside" it.
@@ -433,18 +450,6 @@ fn plan_manual(
     let trans = natural.max(crate::timing::min_duration(far, Profile::Linear));
     let t_motion = start + trans;
     let mut items: [Vec<Item>; 2] = [Vec::new(), Vec::new()];
-    let mut states: [State; 2] = [
-        State {
-            pose: init[0].clone(),
-            cfg: cfg[0].clone(),
-            place: None,
-        },
-        State {
-            pose: init[1].clone(),
-            cfg: cfg[1].clone(),
-            place: None,
-        },
-    ];
     let mut ends = [t_motion, t_motion];
     // The non-dominant hand first: the dominant hand may aim at it.
     for h in [1usize, 0] {
@@ -478,28 +483,39 @@ fn plan_manual(
         let target = if h == 1 && !nd_active {
             rig.wait[1].clone()
         } else {
-            init[h].clone()
+            std::mem::replace(&mut init[h], unplaced())
         };
-        states[h].pose = target.clone();
+        // A sign that is only a posture moves there as a targetted move.
+        let profile = trans_profile.limited(
+            (target.wrist - prev[h].wrist).length(),
+            trans,
+            crate::timing::STEP_FPS,
+            crate::timing::MAX_STEP,
+        );
         items[h].push(Item::Stroke(Stroke::new(
             start,
             t_motion,
             prev[h].clone(),
             target.clone(),
             Path::Line,
-            // A sign that is only a posture moves there as a targetted move.
-            trans_profile.limited(
-                (target.wrist - prev[h].wrist).length(),
-                trans,
-                crate::timing::STEP_FPS,
-                crate::timing::MAX_STEP,
-            ),
+            profile,
         )));
         if h == 1 && !nd_active {
             continue;
         }
         let mut t = t_motion;
         let out_of_phase = h == 1 && both && m.hands.outofphase;
+        // Only a hand out of phase looks back at where its motions began.
+        let target_kept = if out_of_phase {
+            target.clone()
+        } else {
+            unplaced()
+        };
+        let mut state = State {
+            pose: target,
+            cfg: std::mem::take(&mut cfg[h]),
+            place: None,
+        };
         for mo in &m.motions {
             if out_of_phase && !stays_in_phase(mo) {
                 // Out of phase: the other hand performs each motion backwards, from its end
@@ -507,7 +523,7 @@ fn plan_manual(
                 // other comes down).
                 let t_start = t;
                 let mut part = Vec::new();
-                p.plan(mo, &mut states[h], &mut t, &mut part);
+                p.plan(mo, &mut state, &mut t, &mut part);
                 if t > t_start + 1e-4 && !part.is_empty() {
                     let reversed = Item::Reversed {
                         t0: t_start,
@@ -516,7 +532,7 @@ fn plan_manual(
                     };
                     // Animgen jumps to where the backwards motion begins; a quick move
                     // there instead, taken from the start of the motion's time.
-                    let here = motion::end_pose(&items[h], &target);
+                    let here = motion::end_pose(&items[h], &target_kept);
                     let begin = reversed.eval(t_start);
                     let jump = (begin.wrist - here.wrist).length();
                     let d =
@@ -547,14 +563,14 @@ fn plan_manual(
             } else {
                 if matches!(items[h].last(), Some(Item::Reversed { .. })) {
                     // After a backwards motion the hand is where that motion began.
-                    states[h].pose = motion::end_pose(&items[h], &target);
+                    state.pose = motion::end_pose(&items[h], &target_kept);
                 }
-                p.plan(mo, &mut states[h], &mut t, &mut items[h]);
+                p.plan(mo, &mut state, &mut t, &mut items[h]);
             }
         }
         if out_of_phase {
             // The hand went to where its reversed motions begin rather than jump there.
-            let begin = motion::eval_items(&items[h][1..], t_motion, &target);
+            let begin = motion::eval_items(&items[h][1..], t_motion, &target_kept);
             if let Some(Item::Stroke(s)) = items[h].first_mut() {
                 s.set_to(begin);
             }
@@ -586,7 +602,6 @@ fn plan_manual(
     Ok(SignPlan {
         items,
         end_pose,
-        end_cfg: [states[0].cfg.clone(), states[1].cfg.clone()],
         end,
     })
 }
