@@ -186,6 +186,7 @@ pub enum HandshapeError {
 #[derive(Debug, Clone)]
 pub struct Hands {
     tables: HandTables,
+    limits: rig::DigitLimits,
     rigs: [rig::Rig; 2],
     rest: ShapeParams,
     shape_rate: f32,
@@ -256,6 +257,7 @@ impl Hands {
             .map_err(|e| HandshapeError::Rest(e.to_string()))?;
         Ok(Hands {
             tables: tables.clone(),
+            limits: rig::DigitLimits::new(tables),
             rigs,
             rest,
             shape_rate: DEFAULT_SHAPE_RATE,
@@ -274,7 +276,7 @@ impl Hands {
 
     /// The joint rotations of `side`'s hand for these parameters.
     pub fn pose(&self, params: &ShapeParams, side: Side) -> HandPose {
-        self.rig(side).pose(&self.tables, params)
+        self.rig(side).pose(&self.limits, params)
     }
 
     /// [`Hands::params`] then [`Hands::pose`].

@@ -3,6 +3,8 @@
 //! The rules were read from the config comments and checked on Animgen's output for anna
 //! (avatar-files.md §2.2.13 and the measurements noted at each rule).
 
+use std::borrow::Cow;
+
 use signcast_avatar::config::{Bends, FromAttr, HandTables, HandshapeClass};
 use signcast_avatar::xml::Element;
 use signcast_sigml::document::{Bend, BendName, HandConfig, ThumbName, ThumbPos};
@@ -62,21 +64,24 @@ pub(crate) enum ThumbSpec {
 /// the raw `waitgesture` of config.xml (which writes things SiGML's types do not allow).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub(crate) struct Spec {
-    pub handshape: Option<String>,
-    pub second_handshape: Option<String>,
+    pub handshape: Option<Name>,
+    pub second_handshape: Option<Name>,
     pub splay: Option<u8>,
     pub mainbend: Option<BendSpec>,
     pub second_mainbend: Option<BendSpec>,
     pub thumbpos: Option<ThumbSpec>,
     pub second_thumbpos: Option<ThumbSpec>,
-    pub ceeopening: Option<String>,
-    pub second_ceeopening: Option<String>,
+    pub ceeopening: Option<Name>,
+    pub second_ceeopening: Option<Name>,
     pub specialfingers: Vec<u8>,
     pub exempteddigits: Vec<u8>,
     pub bend: [Option<BendSpec>; 5],
     pub thumbenclosed: bool,
     pub thumbbetween: Option<(u8, u8)>,
 }
+
+/// A name in a [`Spec`]: a SiGML code as it is, or text read from config.
+pub(crate) type Name = Cow<'static, str>;
 
 fn bend_spec(b: Bend) -> BendSpec {
     match b {
@@ -95,15 +100,15 @@ fn thumb_spec(t: ThumbPos) -> ThumbSpec {
 impl Spec {
     pub fn from_config(c: &HandConfig) -> Spec {
         Spec {
-            handshape: c.handshape.map(|h| h.code().to_string()),
-            second_handshape: c.second_handshape.map(|h| h.code().to_string()),
+            handshape: c.handshape.map(|h| h.code().into()),
+            second_handshape: c.second_handshape.map(|h| h.code().into()),
             splay: c.splay.map(|s| s.0),
             mainbend: c.mainbend.map(bend_spec),
             second_mainbend: c.second_mainbend.map(bend_spec),
             thumbpos: c.thumbpos.map(thumb_spec),
             second_thumbpos: c.second_thumbpos.map(thumb_spec),
-            ceeopening: c.ceeopening.map(|o| o.code().to_string()),
-            second_ceeopening: c.second_ceeopening.map(|o| o.code().to_string()),
+            ceeopening: c.ceeopening.map(|o| o.code().into()),
+            second_ceeopening: c.second_ceeopening.map(|o| o.code().into()),
             specialfingers: c
                 .specialfingers
                 .as_ref()
@@ -173,8 +178,8 @@ impl Spec {
                 .collect()
         };
         match name {
-            "handshape" => self.handshape = Some(value.to_string()),
-            "second_handshape" => self.second_handshape = Some(value.to_string()),
+            "handshape" => self.handshape = Some(value.to_string().into()),
+            "second_handshape" => self.second_handshape = Some(value.to_string().into()),
             "splay" => {
                 self.splay = Some(match value.trim() {
                     "0" => 0,
@@ -194,8 +199,8 @@ impl Spec {
                 self.second_thumbpos =
                     Some(parse_thumb(value).ok_or_else(|| bad("not a thumb position"))?)
             }
-            "ceeopening" => self.ceeopening = Some(value.to_string()),
-            "second_ceeopening" => self.second_ceeopening = Some(value.to_string()),
+            "ceeopening" => self.ceeopening = Some(value.to_string().into()),
+            "second_ceeopening" => self.second_ceeopening = Some(value.to_string().into()),
             "specialfingers" => self.specialfingers = digits(value)?,
             "exempteddigits" => self.exempteddigits = digits(value)?,
             "thumbenclosed" => self.thumbenclosed = value.trim() == "true",
@@ -400,12 +405,8 @@ pub(crate) fn compute(
 
 /// Config numbers are user data: a `NaN` or `inf` in a table must not reach the rotations.
 fn finite(p: ShapeParams, name: &str) -> Result<ShapeParams, HandshapeError> {
-    let ok = p
-        .fingers
-        .iter()
-        .flatten()
-        .chain(&p.thumb)
-        .all(|v| v.is_finite());
+    let ok = p.fingers.iter().all(|f| f.iter().all(|v| v.is_finite()))
+        && p.thumb.iter().all(|v| v.is_finite());
     if ok {
         Ok(p)
     } else {
@@ -535,7 +536,7 @@ fn single(
     if let Some(open) = &spec.ceeopening
         && hs.class.starts_with("cee")
     {
-        let extra = match open.as_str() {
+        let extra = match open.as_ref() {
             "slack" => tables.cee_slack,
             "tight" => tables.cee_tight,
             other => {

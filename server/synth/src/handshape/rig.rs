@@ -58,12 +58,15 @@ fn twist_zyx(q: Quat) -> f32 {
 
 #[derive(Debug, Clone, Copy)]
 struct Finger {
-    /// Rotation from the wrist frame to the base joint's parent frame (the metacarpal's bind).
-    to_parent: Quat,
+    /// The hand frame in the base joint's parent frame (the metacarpal's bind): the inverse of
+    /// the rotation from the wrist frame to that parent, times the hand frame.
+    parent_hand: Quat,
     /// The bind twist kept by the base joint.
     twist0: f32,
-    /// Frame of the middle and end hinges: the hand frame turned by the bind twist.
+    /// Frame of the middle and end hinges: the hand frame turned by the bind twist, and its
+    /// inverse.
     hinge: Quat,
+    hinge_inv: Quat,
 }
 
 /// One hand's geometry in the right-hand convention.
@@ -146,9 +149,10 @@ impl Rig {
         }
         let hand = Quat::from_rotation_x((-d.y).atan2(d.z));
         let mut fingers = [Finger {
-            to_parent: Quat::IDENTITY,
+            parent_hand: hand,
             twist0: 0.0,
             hinge: hand,
+            hinge_inv: hand.inverse(),
         }; 4];
         let mut metacarpals = [Quat::IDENTITY; 4];
         for (k, code) in ["IF", "MF", "RF", "PF"].iter().enumerate() {
@@ -157,10 +161,12 @@ impl Rig {
             let bind_w = to_parent * m(jt.rotation);
             let twist0 = twist_zyx(hand.inverse() * bind_w * hand);
             if let (Some(f), Some(slot)) = (fingers.get_mut(k), metacarpals.get_mut(k)) {
+                let hinge = hand * Quat::from_rotation_x(-twist0);
                 *f = Finger {
-                    to_parent,
+                    parent_hand: to_parent.inverse() * hand,
                     twist0,
-                    hinge: hand * Quat::from_rotation_x(-twist0),
+                    hinge,
+                    hinge_inv: hinge.inverse(),
                 };
                 if let Ok((_, mc)) = joint(&format!("{c}MC{}", k + 2)) {
                     *slot = mc.rotation;
@@ -202,17 +208,17 @@ impl Rig {
         })
     }
 
-    pub fn pose(&self, tables: &HandTables, p: &ShapeParams) -> HandPose {
+    pub fn pose(&self, limits: &DigitLimits, p: &ShapeParams) -> HandPose {
         let mut r = [Quat::IDENTITY; 19];
         let hand_inv = self.hand.inverse();
         // Fingers with a spread fan out from the one nearest the thumb (maxsplay) to the one
         // nearest the little finger (minsplay), the others in proportion.
-        let spread: Vec<usize> = (0..4)
-            .filter(|&k| p.fingers.get(k).is_some_and(|f| f[3] != 0.0))
-            .collect();
+        let spread = p.fingers.iter().filter(|f| f[3] != 0.0).count();
+        let mut spread_before = 0;
         for (k, (f, geo)) in p.fingers.iter().zip(&self.fingers).enumerate() {
-            let digit = k as u8 + 2;
-            let lim = limits(tables, digit);
+            let Some(lim) = limits.0.get(k + 1) else {
+                continue;
+            };
             let b1 = bend(f[0], lim.base, lim.basezero);
             let b2 = bend(f[1], lim.midjoint, lim.midjointzero);
             let b3 = bend(f[2], lim.endjoint, lim.endjointzero);
@@ -226,23 +232,24 @@ impl Rig {
             let fist_twist = lim.fisttwist.unwrap_or(0.0);
             let splay = flat + (fist - flat) * x + TWIST_SPLAY * fist_twist * (2.0 * b1).sin();
             let twist = geo.twist0 - 2.0 * fist_twist * twist_curve(x);
-            let fan = match spread.iter().position(|&s| s == k) {
-                Some(i) if f[3] != 0.0 => {
-                    let frac = if spread.len() > 1 {
-                        i as f32 / (spread.len() - 1) as f32
-                    } else {
-                        0.0
-                    };
-                    f[3] / 4.0 * ((1.0 - frac) * lim.maxsplay + frac * lim.minsplay) * (1.0 - x)
-                }
-                _ => 0.0,
+            let fan = if f[3] != 0.0 {
+                let i = spread_before;
+                spread_before += 1;
+                let frac = if spread > 1 {
+                    i as f32 / (spread - 1) as f32
+                } else {
+                    0.0
+                };
+                f[3] / 4.0 * ((1.0 - frac) * lim.maxsplay + frac * lim.minsplay) * (1.0 - x)
+            } else {
+                0.0
             };
             let in_hand = Quat::from_rotation_y(-fan)
                 * Quat::from_rotation_z(b1)
                 * Quat::from_rotation_y(-splay)
                 * Quat::from_rotation_x(twist);
-            let base = geo.to_parent.inverse() * self.hand * in_hand * hand_inv;
-            let hinge = |b: f32| geo.hinge * Quat::from_rotation_z(b) * geo.hinge.inverse();
+            let base = geo.parent_hand * in_hand * hand_inv;
+            let hinge = |b: f32| geo.hinge * Quat::from_rotation_z(b) * geo.hinge_inv;
             let at = 3 + 4 * k;
             if let Some(s) = r.get_mut(at..at + 4) {
                 s.copy_from_slice(&[
@@ -253,7 +260,7 @@ impl Rig {
                 ]);
             }
         }
-        let th = limits(tables, 1);
+        let th = &limits.0[0];
         let e = p.thumb;
         let unit = |v: f32, lim: f32| v * lim / 4.0;
         let th1 = self.thumb_frame
@@ -283,6 +290,16 @@ impl Rig {
 /// Bend in radians of `units` quarter-limits from the flat-hand bend `zero`.
 fn bend(units: f32, limit: f32, zero: f32) -> f32 {
     zero + units * (limit - zero) / 4.0
+}
+
+/// The limits of the five digits (thumb first), looked up once per avatar.
+#[derive(Debug, Clone)]
+pub(crate) struct DigitLimits(pub [FingerLimits; 5]);
+
+impl DigitLimits {
+    pub fn new(tables: &HandTables) -> Self {
+        DigitLimits([1, 2, 3, 4, 5].map(|digit| limits(tables, digit)))
+    }
 }
 
 /// A digit's limits; a digit the tables lack gets the plain right-angle limits with no
