@@ -173,10 +173,14 @@ fn plan_manual(
         fingers: Vec::new(),
     };
     let mut init: [HandPose; 2] = [unplaced(), unplaced()];
+    // The middle of the sign's first location, where the dominant hand's placing already
+    // worked it out.
+    let mut home = None;
     match &m.location {
         None | Some(Location::Named(_)) => {
             if !nd_active {
                 let t = body_point(&neutral, Hand::Dominant, false);
+                home = Some(t.point);
                 init[0] = pose_at(&pd, &t, 0);
             } else {
                 // Two hands in neutral space stand two columns apart (measured): both hands
@@ -208,6 +212,9 @@ fn plan_manual(
                 }
             }
             let t = body_point(&b, Hand::Dominant, false);
+            if !(both && central) {
+                home = Some(t.point);
+            }
             init[0] = pose_at(&pd, &t, 0);
             if nd_active {
                 let tn = if both {
@@ -323,6 +330,7 @@ fn plan_manual(
         Some(Location::Constellation(c)) => {
             let base = c.location.clone().unwrap_or(neutral.clone());
             let centre = location::constellation_point(&rig.sk, &rig.rest, &rig.space, &base);
+            home = Some(centre);
             // Animgen reads the pair the other way round from sigml.md: the first site is
             // on the non-dominant hand (measured: `advice` puts the dominant's little-finger
             // side on the other palm).
@@ -394,14 +402,14 @@ fn plan_manual(
     }
 
     // The middle of the sign's first location.
-    let home = match &m.location {
+    let home = home.unwrap_or_else(|| match &m.location {
         Some(Location::BodyArm(b)) => body_point(b, Hand::Dominant, false).point,
         Some(Location::Constellation(c)) => {
             let base = c.location.clone().unwrap_or(neutral.clone());
             location::constellation_point(&rig.sk, &rig.rest, &rig.space, &base)
         }
         _ => body_point(&neutral, Hand::Dominant, false).point,
-    };
+    });
 
     // What a later bare hand constellation returns to: the first constellation's sites, or
     // the hands side by side where a two-handed sign began.
