@@ -1,21 +1,51 @@
 //! The bridge to [`crate::handshape`]: finger-joint rotations of one hand for a hand
 //! configuration, in the order of [`crate::skeleton::Arm::fingers`].
 
+use std::sync::{Arc, Mutex};
+
 use glam::Quat;
 use signcast_sigml::document::HandConfig;
 
-use crate::handshape::{Hands, Side};
+use crate::handshape::{Hands, ShapeSpec, Side};
 use crate::skeleton::{Hand, Skeleton};
 
 /// Gives finger rotations for hand configurations.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct FingerShaper {
+    shapes: Arc<Shapes>,
+    /// The rotations made so far for one sign, by hand and handshape (its targets come back to
+    /// its handshapes, turned another way); `None` for the avatar's own shaper, which keeps
+    /// nothing from one synthesis to the next ([`FingerShaper::for_sign`]).
+    made: Option<Mutex<Vec<Made>>>,
+}
+
+/// A handshape made for a hand: its finger rotations.
+#[derive(Debug)]
+struct Made {
+    hand: Hand,
+    spec: ShapeSpec,
+    fingers: Vec<Quat>,
+}
+
+/// What a [`FingerShaper`] makes rotations from, built once per avatar.
+#[derive(Debug)]
+struct Shapes {
     /// Rest rotations of each hand's finger joints (the wait gesture's handshape, or the bind
     /// pose without hand tables).
     rest: [Vec<Quat>; 2],
     hands: Option<Hands>,
     /// For each hand, the position in `Arm::fingers` of each of the 19 handshape joints.
     slots: [Vec<(usize, usize)>; 2],
+}
+
+/// A copy shares the tables and starts with nothing made.
+impl Clone for FingerShaper {
+    fn clone(&self) -> Self {
+        FingerShaper {
+            shapes: Arc::clone(&self.shapes),
+            made: self.made.as_ref().map(|_| Mutex::new(Vec::new())),
+        }
+    }
 }
 
 fn side(hand: Hand) -> Side {
@@ -49,26 +79,58 @@ impl FingerShaper {
                 }
             }
         }
-        Self { rest, hands, slots }
+        Self {
+            shapes: Arc::new(Shapes { rest, hands, slots }),
+            made: None,
+        }
+    }
+
+    /// A shaper for planning one sign: the same rotations, each handshape of a hand made once.
+    pub fn for_sign(&self) -> Self {
+        FingerShaper {
+            shapes: Arc::clone(&self.shapes),
+            made: Some(Mutex::new(Vec::new())),
+        }
     }
 
     /// The rest finger rotations of `hand`.
     pub fn rest(&self, hand: Hand) -> Vec<Quat> {
-        self.rest[hand.index()].clone()
+        self.shapes.rest[hand.index()].clone()
     }
 
     /// Local rotations of `hand`'s finger joints for `cfg`; the rest shape when `cfg` names no
     /// handshape or the tables cannot make it.
     pub fn shape(&self, hand: Hand, cfg: &HandConfig) -> Vec<Quat> {
+        if self.shapes.hands.is_none() || cfg.handshape.is_none() {
+            return self.rest(hand);
+        }
+        let spec = ShapeSpec::of(cfg);
+        let made = self.made.as_ref().and_then(|m| m.lock().ok());
+        if let Some(made) = &made
+            && let Some(m) = made.iter().find(|m| m.hand == hand && m.spec == spec)
+        {
+            return m.fingers.clone();
+        }
+        let fingers = self.shapes.make(hand, &spec);
+        if let Some(mut made) = made {
+            made.push(Made {
+                hand,
+                spec,
+                fingers: fingers.clone(),
+            });
+        }
+        fingers
+    }
+}
+
+impl Shapes {
+    fn make(&self, hand: Hand, spec: &ShapeSpec) -> Vec<Quat> {
         let h = hand.index();
         let mut out = self.rest[h].clone();
         let Some(hs) = &self.hands else {
             return out;
         };
-        if cfg.handshape.is_none() {
-            return out;
-        }
-        match hs.hand_pose(cfg, side(hand)) {
+        match hs.shape_pose(spec, side(hand)) {
             Ok(pose) => {
                 for &(k, pos) in &self.slots[h] {
                     out[pos] = pose.rotations[k];

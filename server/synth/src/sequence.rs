@@ -9,6 +9,7 @@ use signcast_sigml::document::{
     Location, Manual, Side, Sign, SimpleLocation,
 };
 
+use crate::fingers::FingerShaper;
 use crate::location::{self, HandPoint, Target};
 use crate::motion::{self, Item, Path, Planner, State, Stroke};
 use crate::posture::{self, HandPose};
@@ -55,8 +56,16 @@ pub fn plan_sign(
     } else {
         manual.compound.as_slice()
     };
+    // Only a later part or a target comes back to a handshape the sign has made.
+    let sign_shaper;
+    let shaper = if parts.len() > 1 || parts.iter().any(|m| has_target(&m.motions)) {
+        sign_shaper = rig.shaper.for_sign();
+        &sign_shaper
+    } else {
+        &rig.shaper
+    };
     for m in parts {
-        let plan = plan_manual(rig, m, t, ends.as_ref().unwrap_or(poses))?;
+        let plan = plan_manual(rig, shaper, m, t, ends.as_ref().unwrap_or(poses))?;
         for (o, items) in out.iter_mut().zip(plan.items) {
             // The first part's items are taken as they are, not copied.
             if o.is_empty() {
@@ -81,8 +90,10 @@ fn split_orients(items: &[HandConfigItem]) -> bool {
     })
 }
 
+/// `shaper` makes the sign's handshapes (each once).
 fn plan_manual(
     rig: &Rig,
+    shaper: &FingerShaper,
     m: &Manual,
     start: f32,
     prev: &[HandPose; 2],
@@ -127,9 +138,9 @@ fn plan_manual(
         },
     ];
     let fingers = [
-        posture::finger_rotations(&rig.shaper, Hand::Dominant, &cfg[0]),
+        posture::finger_rotations(shaper, Hand::Dominant, &cfg[0]),
         if nd_active {
-            posture::finger_rotations(&rig.shaper, Hand::Nondominant, &cfg[1])
+            posture::finger_rotations(shaper, Hand::Nondominant, &cfg[1])
         } else {
             Vec::new()
         },
@@ -137,6 +148,7 @@ fn plan_manual(
     let planner = |hand: Hand, partner| {
         make_planner(
             rig,
+            shaper,
             hand,
             mirror[hand.index()],
             literal[hand.index()],
@@ -476,6 +488,7 @@ fn plan_manual(
         let mirror_moves = h == 1 && both && m.hands.lr_symm;
         let mut p = make_planner(
             rig,
+            shaper,
             hand,
             mirror_moves,
             literal[h],
@@ -616,6 +629,7 @@ fn plan_manual(
 
 fn make_planner<'a>(
     rig: &'a Rig,
+    shaper: &'a FingerShaper,
     hand: Hand,
     mirror: bool,
     literal_split: bool,
@@ -626,8 +640,27 @@ fn make_planner<'a>(
         literal_split,
         partner,
         mirror_config: mirror,
+        shaper,
         ..Planner::new(&rig.parts(), hand)
     }
+}
+
+/// Whether some motion is a target (a change of posture, perhaps of handshape).
+fn has_target(ms: &[signcast_sigml::document::Motion]) -> bool {
+    use signcast_sigml::document::MotionKind as K;
+    ms.iter().any(|m| match &m.kind {
+        K::Target { .. } => true,
+        K::Par(v) | K::Seq(v) => has_target(v),
+        K::Repeat { motion, .. } => has_target(std::slice::from_ref(motion)),
+        K::Split {
+            dominant,
+            nondominant,
+        } => {
+            has_target(std::slice::from_ref(dominant))
+                || has_target(std::slice::from_ref(nondominant))
+        }
+        _ => false,
+    })
 }
 
 /// Which motions the other hand of an out-of-phase sign performs backwards: waves, zigzags

@@ -139,6 +139,17 @@ impl HandPose {
     }
 }
 
+/// The handshape part of a hand configuration, all that its joint rotations depend on
+/// (configurations that differ only in orientation have the same one).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShapeSpec(params::Spec);
+
+impl ShapeSpec {
+    pub fn of(config: &HandConfig) -> ShapeSpec {
+        ShapeSpec(params::Spec::from_config(config))
+    }
+}
+
 /// Why a hand shape cannot be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum HandshapeError {
@@ -267,11 +278,11 @@ impl Hands {
     /// The parameters of a hand configuration (between-values resolved to the midpoint).
     /// The `nondominant` base form (a relaxed hand) gives the rest handshape.
     pub fn params(&self, config: &HandConfig) -> Result<ShapeParams, HandshapeError> {
-        params::compute(
-            &self.tables,
-            &params::Spec::from_config(config),
-            Some(&self.rest),
-        )
+        self.spec_params(&ShapeSpec::of(config))
+    }
+
+    fn spec_params(&self, spec: &ShapeSpec) -> Result<ShapeParams, HandshapeError> {
+        params::compute(&self.tables, &spec.0, Some(&self.rest))
     }
 
     /// The joint rotations of `side`'s hand for these parameters.
@@ -281,7 +292,12 @@ impl Hands {
 
     /// [`Hands::params`] then [`Hands::pose`].
     pub fn hand_pose(&self, config: &HandConfig, side: Side) -> Result<HandPose, HandshapeError> {
-        Ok(self.pose(&self.params(config)?, side))
+        self.shape_pose(&ShapeSpec::of(config), side)
+    }
+
+    /// [`Hands::hand_pose`] of a configuration's handshape part.
+    pub fn shape_pose(&self, spec: &ShapeSpec, side: Side) -> Result<HandPose, HandshapeError> {
+        Ok(self.pose(&self.spec_params(spec)?, side))
     }
 
     /// The rest handshape (config's wait gesture), for the start and end of a clip.
