@@ -9,6 +9,8 @@
 //! `inout_spacing` × arm length in front of the chest, and a sign "at" the right is
 //! `horiz_spacing` × half the shoulder width out, a little more in the outer layers.
 
+use std::borrow::Cow;
+
 use glam::Vec3;
 use signcast_sigml::document::{
     BodyContact, BodyLocation, BodySite, HandContact, HandLocation, HandSite, Side,
@@ -111,7 +113,7 @@ pub enum HandPoint {
     /// The handshape's own contact point (index tip for finger2, …).
     Default,
     /// Named sites of the moving hand, averaged (their names with `x` for the side letter).
-    Sites(Vec<String>),
+    Sites(Vec<SiteName>),
 }
 
 /// The gap between the nearest points of the two hands placed either side of a central site
@@ -407,84 +409,116 @@ fn face_target(
     }
 }
 
+/// A site name: a fixed one, or one spelt out for an unusual digit.
+pub type SiteName = Cow<'static, str>;
+
+/// `H-x{d}-{suffix}` for the digits 1 to 5.
+macro_rules! digit_sites {
+    ($suffix:literal) => {
+        (
+            $suffix,
+            [
+                concat!("H-x1-", $suffix),
+                concat!("H-x2-", $suffix),
+                concat!("H-x3-", $suffix),
+                concat!("H-x4-", $suffix),
+                concat!("H-x5-", $suffix),
+            ],
+        )
+    };
+}
+
+/// A finger part's suffix and its site on each digit.
+type DigitSites = (&'static str, [&'static str; 5]);
+
+const B2_P: DigitSites = digit_sites!("B2-P");
+const B2_R: DigitSites = digit_sites!("B2-R");
+const B3_D: DigitSites = digit_sites!("B3-D");
+const B3_P: DigitSites = digit_sites!("B3-P");
+const TIP: DigitSites = digit_sites!("TIP");
+const J1_P: DigitSites = digit_sites!("J1-P");
+const J1_D: DigitSites = digit_sites!("J1-D");
+const J2_P: DigitSites = digit_sites!("J2-P");
+const J2_D: DigitSites = digit_sites!("J2-D");
+
 /// Site names (with `x` standing for the hand's side letter) of a hand location: a part of the
 /// hand, a finger part of some digits, or an arm site.
-pub fn hand_sites(loc: &HandLocation) -> Vec<String> {
-    let digits: Vec<u8> = loc
-        .digits
-        .as_ref()
-        .map(|d| d.as_slice().to_vec())
-        .unwrap_or_default();
+pub fn hand_sites(loc: &HandLocation) -> Vec<SiteName> {
+    let digits: &[u8] = loc.digits.as_ref().map_or(&[], |d| d.as_slice());
     let palmar_side = !matches!(loc.side, Some(Side::Dorsal));
-    let pd = if palmar_side { "P" } else { "D" };
-    let per_digit = |suffix: &str| -> Vec<String> {
-        let ds: Vec<u8> = if digits.is_empty() {
-            vec![2]
-        } else {
-            digits.clone()
-        };
-        ds.iter().map(|d| format!("H-x{d}-{suffix}")).collect()
+    let per_digit = |(suffix, sites): DigitSites| -> Vec<SiteName> {
+        // The index finger when no digit is given.
+        let ds = if digits.is_empty() { &[2] } else { digits };
+        ds.iter()
+            .map(
+                |&d| match usize::from(d).checked_sub(1).and_then(|i| sites.get(i)) {
+                    Some(name) => Cow::Borrowed(*name),
+                    None => Cow::Owned(format!("H-x{d}-{suffix}")),
+                },
+            )
+            .collect()
     };
+    let one = |name: &'static str| vec![Cow::Borrowed(name)];
     match loc.location {
         None => {
             if digits.is_empty() {
-                vec!["H-xP".into()]
+                one("H-xP")
             } else {
-                per_digit("B2-P")
+                per_digit(B2_P)
             }
         }
         Some(site) => match site {
-            HandSite::Palm => vec!["H-xP".into()],
-            HandSite::Handback => vec!["H-xD".into()],
-            HandSite::Thumbside => vec!["H-xR".into()],
-            HandSite::Pinkyside => vec!["H-xU".into()],
-            HandSite::Wristback => vec![
-                if palmar_side && loc.side.is_some() {
-                    "A-xWF"
-                } else {
-                    "A-xWB"
-                }
-                .into(),
-            ],
-            HandSite::Thumbball => vec!["H-x1-J1-P".into()],
-            HandSite::Tip => per_digit("TIP"),
-            HandSite::Nail => per_digit("B3-D"),
-            HandSite::Pad => per_digit("B3-P"),
-            HandSite::Midjoint => per_digit(&format!("J2-{pd}")),
-            HandSite::Base => per_digit(&format!("J1-{pd}")),
-            HandSite::Side => per_digit("B2-R"),
-            HandSite::Upperarm => vec![arm_site_name('U', loc.side)],
-            HandSite::Elbow => vec![arm_site_name('E', loc.side)],
-            HandSite::Elbowinside => vec!["A-xEF".into()],
-            HandSite::Lowerarm => vec![arm_site_name('L', loc.side)],
+            HandSite::Palm => one("H-xP"),
+            HandSite::Handback => one("H-xD"),
+            HandSite::Thumbside => one("H-xR"),
+            HandSite::Pinkyside => one("H-xU"),
+            HandSite::Wristback => one(if palmar_side && loc.side.is_some() {
+                "A-xWF"
+            } else {
+                "A-xWB"
+            }),
+            HandSite::Thumbball => one("H-x1-J1-P"),
+            HandSite::Tip => per_digit(TIP),
+            HandSite::Nail => per_digit(B3_D),
+            HandSite::Pad => per_digit(B3_P),
+            HandSite::Midjoint => per_digit(if palmar_side { J2_P } else { J2_D }),
+            HandSite::Base => per_digit(if palmar_side { J1_P } else { J1_D }),
+            HandSite::Side => per_digit(B2_R),
+            HandSite::Upperarm => one(arm_site(UPPER_ARM, loc.side)),
+            HandSite::Elbow => one(arm_site(ELBOW, loc.side)),
+            HandSite::Elbowinside => one("A-xEF"),
+            HandSite::Lowerarm => one(arm_site(LOWER_ARM, loc.side)),
         },
     }
 }
 
+/// The sites of the upper arm, the elbow and the lower arm on their front, back, inner and
+/// outer faces (`x` for the arm's side letter).
+const UPPER_ARM: [&str; 4] = ["A-xUF", "A-xUB", "A-xUI", "A-xUO"];
+const ELBOW: [&str; 4] = ["A-xEF", "A-xEB", "A-xEI", "A-xEO"];
+const LOWER_ARM: [&str; 4] = ["A-xLF", "A-xLB", "A-xLI", "A-xLO"];
+
 /// The site name (with `x` for the arm's side letter) of an arm site used as a body location,
 /// on the face its side names (as for the arm sites of a hand location); `None` for a site
 /// that is not on the arm.
-pub fn arm_site(site: BodySite, side: Option<Side>) -> Option<String> {
+pub fn body_arm_site(site: BodySite, side: Option<Side>) -> Option<&'static str> {
     Some(match site {
-        BodySite::Upperarm => arm_site_name('U', side),
-        BodySite::Elbow => arm_site_name('E', side),
-        BodySite::Elbowinside => "A-xEF".into(),
-        BodySite::Lowerarm => arm_site_name('L', side),
+        BodySite::Upperarm => arm_site(UPPER_ARM, side),
+        BodySite::Elbow => arm_site(ELBOW, side),
+        BodySite::Elbowinside => "A-xEF",
+        BodySite::Lowerarm => arm_site(LOWER_ARM, side),
         _ => return None,
     })
 }
 
-/// `A-x` + the part of the arm (`U`pper arm, `E`lbow, `L`ower arm) + the face of `side`.
-fn arm_site_name(part: char, side: Option<Side>) -> String {
-    format!("A-x{part}{}", arm_face(side))
-}
-
-fn arm_face(side: Option<Side>) -> &'static str {
+/// The one of an arm part's sites (on its front, back, inner and outer face) that `side`
+/// names.
+fn arm_site([front, back, inner, outer]: [&'static str; 4], side: Option<Side>) -> &'static str {
     match side {
-        Some(Side::Palmar) | Some(Side::Front) => "F",
-        Some(Side::Back) | Some(Side::Dorsal) => "B",
-        Some(Side::Radial) | Some(Side::LeftAt) | Some(Side::LeftBeside) => "I",
-        _ => "O",
+        Some(Side::Palmar) | Some(Side::Front) => front,
+        Some(Side::Back) | Some(Side::Dorsal) => back,
+        Some(Side::Radial) | Some(Side::LeftAt) | Some(Side::LeftBeside) => inner,
+        _ => outer,
     }
 }
 

@@ -708,7 +708,7 @@ fn site_facing(
 /// measured on `COMPUTER_B` in loc2021_welkom-ngt, 37 cm off when taken as a place beside the
 /// body).
 fn other_arm_site(rig: &Rig, b: &BodyLocation, pose: &HandPose) -> Option<Vec3> {
-    let name = location::arm_site(b.location?, b.side)?;
+    let name = location::body_arm_site(b.location?, b.side)?;
     let sk = &rig.sk;
     let arm = &sk.arms[Hand::Nondominant.index()];
     let ap = crate::ik::solve(sk, &rig.rest, Hand::Nondominant, pose.wrist, pose.rot);
@@ -717,7 +717,7 @@ fn other_arm_site(rig: &Rig, b: &BodyLocation, pose: &HandPose) -> Option<Vec3> 
     local[arm.lower] = ap.lower;
     local[arm.wrist] = ap.wrist;
     let world = sk.world(&local);
-    location::with_side(&name, Hand::Nondominant, |n| sk.site_world(&world, n))
+    location::with_side(name, Hand::Nondominant, |n| sk.site_world(&world, n))
 }
 
 /// The rest posture from config's `<waitgesture>`: its hand configuration and location read
