@@ -197,6 +197,7 @@ pub enum HandshapeError {
 #[derive(Debug, Clone)]
 pub struct Hands {
     tables: HandTables,
+    index: params::TableIndex,
     limits: rig::DigitLimits,
     rigs: [rig::Rig; 2],
     rest: ShapeParams,
@@ -264,10 +265,12 @@ impl Hands {
             Some(w) => params::Spec::from_wait_gesture(w)?,
             None => params::Spec::relaxed(),
         };
-        let rest = params::compute(tables, &spec, None)
+        let index = params::TableIndex::new(tables);
+        let rest = params::compute(tables, &index, &spec, None)
             .map_err(|e| HandshapeError::Rest(e.to_string()))?;
         Ok(Hands {
             tables: tables.clone(),
+            index,
             limits: rig::DigitLimits::new(tables),
             rigs,
             rest,
@@ -282,7 +285,7 @@ impl Hands {
     }
 
     fn spec_params(&self, spec: &ShapeSpec) -> Result<ShapeParams, HandshapeError> {
-        params::compute(&self.tables, &spec.0, Some(&self.rest))
+        params::compute(&self.tables, &self.index, &spec.0, Some(&self.rest))
     }
 
     /// The joint rotations of `side`'s hand for these parameters.

@@ -333,6 +333,50 @@ fn class_entry<'a>(class: &'a HandshapeClass, key: &str) -> Result<&'a Bends, Ha
         })
 }
 
+/// The hand tables' entries every handshape needs, found once per avatar: each handshape's
+/// class (by position in the tables) and each class's thumb vectors.
+#[derive(Debug, Clone)]
+pub(crate) struct TableIndex {
+    class_of: Vec<Option<usize>>,
+    thumbs: Vec<ClassThumbs>,
+}
+
+/// A class's thumb vector for each thumb position (`None` where the class cannot give one:
+/// asked for, it gives its error again), and whether it has a bent thumb of its own.
+#[derive(Debug, Clone)]
+struct ClassThumbs {
+    by_key: [Option<[f32; 5]>; 5],
+    has_thumbbent: bool,
+}
+
+const THUMB_KEYS: [ThumbKey; 5] = [
+    ThumbKey::Alongside,
+    ThumbKey::Out,
+    ThumbKey::Halfout,
+    ThumbKey::Across,
+    ThumbKey::Opposed,
+];
+
+impl TableIndex {
+    pub fn new(tables: &HandTables) -> Self {
+        TableIndex {
+            class_of: tables
+                .handshapes
+                .iter()
+                .map(|h| tables.classes.iter().position(|c| c.name == h.class))
+                .collect(),
+            thumbs: tables
+                .classes
+                .iter()
+                .map(|c| ClassThumbs {
+                    by_key: THUMB_KEYS.map(|k| thumb_vector(c, k).ok()),
+                    has_thumbbent: c.get("thumbbent").is_some(),
+                })
+                .collect(),
+        }
+    }
+}
+
 fn thumb_vector(class: &HandshapeClass, key: ThumbKey) -> Result<[f32; 5], HandshapeError> {
     let get = |k: &str| -> Result<[f32; 5], HandshapeError> {
         vector::<5>(
@@ -360,11 +404,12 @@ fn thumb_vector(class: &HandshapeClass, key: ThumbKey) -> Result<[f32; 5], Hands
 /// The parameters of `spec`; `rest` stands in for the relaxed `nondominant` base form.
 pub(crate) fn compute(
     tables: &HandTables,
+    index: &TableIndex,
     spec: &Spec,
     rest: Option<&ShapeParams>,
 ) -> Result<ShapeParams, HandshapeError> {
     let name = spec.handshape.as_deref().unwrap_or_default();
-    let first = finite(single(tables, spec, rest)?, name)?;
+    let first = finite(single(tables, index, spec, rest)?, name)?;
     let between = spec.second_handshape.is_some()
         || spec.second_mainbend.is_some()
         || spec.second_thumbpos.is_some()
@@ -400,7 +445,7 @@ pub(crate) fn compute(
         second_ceeopening: None,
         ..spec.clone()
     };
-    Ok(first.blend(&finite(single(tables, &second, rest)?, name)?, 0.5))
+    Ok(first.blend(&finite(single(tables, index, &second, rest)?, name)?, 0.5))
 }
 
 /// Config numbers are user data: a `NaN` or `inf` in a table must not reach the rotations.
@@ -420,6 +465,7 @@ fn finite(p: ShapeParams, name: &str) -> Result<ShapeParams, HandshapeError> {
 
 fn single(
     tables: &HandTables,
+    index: &TableIndex,
     spec: &Spec,
     rest: Option<&ShapeParams>,
 ) -> Result<ShapeParams, HandshapeError> {
@@ -432,15 +478,20 @@ fn single(
     {
         return Ok(*r);
     }
-    let hs = tables
-        .handshape(name)
+    let (at, hs) = tables
+        .handshapes
+        .iter()
+        .enumerate()
+        .find(|(_, h)| h.name == name)
         .ok_or_else(|| HandshapeError::UnknownHandshape(name.to_string()))?;
-    let class = tables
-        .class(&hs.class)
+    let class_at = index.class_of.get(at).copied().flatten();
+    let class = class_at
+        .and_then(|c| tables.classes.get(c))
         .ok_or_else(|| HandshapeError::UnknownClass {
             handshape: name.to_string(),
             class: hs.class.clone(),
         })?;
+    let thumbs = class_at.and_then(|c| index.thumbs.get(c));
     // The selected digits: the handshape's, or `specialfingers` for the fingers.
     let mut selected = [false; 6];
     for &d in &hs.extended_fingers {
@@ -475,8 +526,16 @@ fn single(
         };
     }
     let key = thumb_key(spec.thumbpos);
-    let mut thumb = thumb_vector(class, key)?;
-    let has_thumbbent = class.get("thumbbent").is_some();
+    let known = thumbs.and_then(|t| {
+        let k = THUMB_KEYS.iter().position(|&k| k == key)?;
+        t.by_key.get(k).copied().flatten()
+    });
+    let mut thumb = match known {
+        Some(v) => v,
+        None => thumb_vector(class, key)?,
+    };
+    let has_thumbbent =
+        thumbs.map_or_else(|| class.get("thumbbent").is_some(), |t| t.has_thumbbent);
 
     if let Some(mb) = &spec.mainbend {
         let m: Vec<f32> = match mb {
