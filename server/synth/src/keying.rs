@@ -461,22 +461,33 @@ pub(crate) fn compress(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Qu
     kt.push(times[0]);
     kv.push(first);
     let (mut t0, mut q0) = (times[0], first);
+    // Whether the line from the last kept key `(t0, q0)` to key `i + 1` passes close to key `i`.
+    let interpolated = |t0: f32, q0: Quat, i: usize| {
+        let s = (times[i] - t0) / (times[i + 1] - t0);
+        let next = vals[i + 1];
+        if nearly_still(q0, vals[i], next, s) {
+            return true;
+        }
+        let b = if q0.dot(next) < 0.0 { -next } else { next };
+        let guess = q0.lerp(b, s).normalize();
+        same_rotation(guess, vals[i], 1e-8)
+    };
     // With `q0` unit, a key equal to it between two equal ones is dropped by the tests below
-    // (`s` is inside (0, 1) for increasing times): held stretches skip the arithmetic.
+    // (`s` is inside (0, 1) for increasing times): held stretches skip the arithmetic, a run
+    // of them in one scan (up to its last key, whose next differs).
     let mut q0_unit = unit_enough(q0);
-    for i in 1..n {
+    let mut i = 1;
+    while i < n {
         if i + 1 < n {
             if q0_unit && vals[i] == q0 && vals[i + 1] == q0 {
+                i += vals[i + 1..n]
+                    .iter()
+                    .position(|&q| q != q0)
+                    .unwrap_or(n - i - 1);
                 continue;
             }
-            let s = (times[i] - t0) / (times[i + 1] - t0);
-            let next = vals[i + 1];
-            if nearly_still(q0, vals[i], next, s) {
-                continue;
-            }
-            let b = if q0.dot(next) < 0.0 { -next } else { next };
-            let guess = q0.lerp(b, s).normalize();
-            if same_rotation(guess, vals[i], 1e-8) {
+            if interpolated(t0, q0, i) {
+                i += 1;
                 continue;
             }
         }
@@ -484,6 +495,7 @@ pub(crate) fn compress(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Qu
         q0_unit = unit_enough(q0);
         kt.push(t0);
         kv.push(q0);
+        i += 1;
     }
     Curve::new(kt, kv).unwrap_or_else(|_| Curve::constant(first))
 }
