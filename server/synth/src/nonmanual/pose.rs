@@ -71,7 +71,7 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
             // between consecutive such points move by the same running sum.
             let mut start = 0;
             for (h, &p) in holds.iter().zip(&prefix) {
-                let end = start + times[start..].partition_point(|&t| !before(h, t));
+                let end = start + partition_near_front(&times[start..], |&t| !before(h, t));
                 mapped.extend(times[start..end].iter().map(|&t| t + p));
                 start = end;
             }
@@ -88,7 +88,7 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
             (t, v) = (Vec::with_capacity(n), Vec::with_capacity(n));
             let mut from = 0;
             for &(y, q) in &hold_keys {
-                let at = from + mapped[from..].partition_point(|x| x.total_cmp(&y).is_le());
+                let at = from + partition_near_front(&mapped[from..], |x| x.total_cmp(&y).is_le());
                 t.extend_from_slice(&mapped[from..at]);
                 v.extend_from_slice(&values[from..at]);
                 t.push(y);
@@ -119,18 +119,19 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
 /// `dedup_by(|a, b| near(a.0, b.0))` on the pairs would: runs of kept keys move in one copy.
 fn dedup_keys(t: &mut Vec<f32>, v: &mut Vec<Quat>) {
     let n = t.len().min(v.len());
-    // Up to the first near pair every key is kept where it is.
-    let Some(first) = t[..n].windows(2).position(|w| near(w[1], w[0])) else {
+    // Up to the first key near the one before it every key is kept where it is.
+    let first = apart(&t[..n]);
+    if first == n {
         return;
-    };
-    let (mut w, mut r) = (first + 1, first + 1);
+    }
+    let (mut w, mut r) = (first, first);
     while r < n {
         if near(t[r], t[w - 1]) {
             r += 1;
             continue;
         }
         // Kept, and so is each next key not near the one before it.
-        let run = 1 + t[r..n].windows(2).take_while(|p| !near(p[1], p[0])).count();
+        let run = apart(&t[r..n]);
         t.copy_within(r..r + run, w);
         v.copy_within(r..r + run, w);
         w += run;
@@ -138,6 +139,37 @@ fn dedup_keys(t: &mut Vec<f32>, v: &mut Vec<Quat>) {
     }
     t.truncate(w);
     v.truncate(w);
+}
+
+/// How many keys from the start of `t` come each after one they are not [`near`]: the
+/// index of the first key near the one before it, or the length. Eight keys are tested at a
+/// time without branching (near keys are rare: where holds meet), then key by key.
+fn apart(t: &[f32]) -> usize {
+    if t.len() < 2 {
+        return t.len();
+    }
+    let mut k = 1;
+    while let Some(Ok(w)) = t.get(k - 1..k + 8).map(<&[f32; 9]>::try_from) {
+        if (0..8).fold(false, |any, m| any | near(w[m + 1], w[m])) {
+            break;
+        }
+        k += 8;
+    }
+    k + t[k - 1..]
+        .windows(2)
+        .take_while(|p| !near(p[1], p[0]))
+        .count()
+}
+
+/// `xs.partition_point(pred)` for a point usually near the front (the next hold's keys are a
+/// few keys on): the search widens from the front, then halves the last span only.
+fn partition_near_front<T>(xs: &[T], pred: impl Fn(&T) -> bool) -> usize {
+    let mut hi = 1;
+    while xs.get(hi - 1).is_some_and(&pred) {
+        hi *= 2;
+    }
+    let lo = hi / 2;
+    lo + xs[lo..hi.min(xs.len())].partition_point(pred)
 }
 
 /// Whether hold `h` comes before key time `t` (on the old timeline).
