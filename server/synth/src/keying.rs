@@ -468,8 +468,15 @@ pub(crate) fn compress(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Qu
         if nearly_still(q0, vals[i], next, s) {
             return true;
         }
-        let b = if q0.dot(next) < 0.0 { -next } else { next };
-        let guess = q0.lerp(b, s).normalize();
+        // The short-arc lerp from `q0` to `next`, normalised twice: glam's `Quat::lerp` of the
+        // flipped `next` (its own dot product then flips nothing) written out, the dot product
+        // computed once (`lerp` flips by the sign bit of the same sum, −0.0 included).
+        let end = if q0.dot(next).is_sign_negative() {
+            -next
+        } else {
+            next
+        };
+        let guess = (q0 * (1.0 - s) + end * s).normalize().normalize();
         same_rotation(guess, vals[i], 1e-8)
     };
     // With `q0` unit, a key equal to it between two equal ones is dropped by the tests below
