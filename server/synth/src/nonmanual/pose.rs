@@ -533,6 +533,45 @@ mod tests {
         }
     }
 
+    /// The searches and scans match the library forms they stand for, on sorted times with
+    /// near neighbours here and there.
+    #[test]
+    fn helpers_match_their_straightforward_forms() {
+        let mut r = Lcg(5);
+        for case in 0..300 {
+            let n = case % 40;
+            let mut t = 0.0_f32;
+            let times: Vec<f32> = (0..n)
+                .map(|_| {
+                    t += if r.next() < 0.15 {
+                        4e-6
+                    } else {
+                        0.04 * r.next()
+                    };
+                    t
+                })
+                .collect();
+            let first_near = times
+                .windows(2)
+                .position(|w| near(w[1], w[0]))
+                .map_or(n, |p| p + 1);
+            assert_eq!(apart(&times), first_near, "case {case}");
+            let y = t * r.next();
+            assert_eq!(
+                partition_near_front(&times, |x| x.total_cmp(&y).is_le()),
+                times.partition_point(|x| x.total_cmp(&y).is_le()),
+                "case {case}"
+            );
+            let other: Vec<f32> = (0..case % 7).map(|k| k as f32 * t / 6.0).collect();
+            let mut merged = Vec::new();
+            merge_dedup(&times, &other, &mut merged);
+            let mut sorted: Vec<f32> = times.iter().chain(&other).copied().collect();
+            sorted.sort_by(f32::total_cmp);
+            sorted.dedup_by(|a, b| near(*a, *b));
+            assert_eq!(merged, sorted, "case {case}");
+        }
+    }
+
     fn quat_bits(c: &Clip) -> Vec<(Vec<u32>, Vec<[u32; 4]>)> {
         c.bones
             .iter()
