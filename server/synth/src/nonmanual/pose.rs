@@ -43,6 +43,15 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
     // (rounded additions keep order; a −0.0 cannot follow a +0.0).
     let rising = ordered && prefix.windows(2).all(|w| w[0] <= w[1]);
     let held: Vec<&Hold> = holds.iter().filter(|h| h.extra > 0.0).collect();
+    // Only the holds after which the running sum changes end a stretch of keys moved alike
+    // (an empty hold adds 0, which changes the bits of a −0.0 sum only), each with the sum of
+    // the keys up to it.
+    let steps: Vec<(&Hold, f32)> = holds
+        .iter()
+        .zip(prefix.windows(2))
+        .filter(|(_, p)| p[0].to_bits() != p[1].to_bits())
+        .map(|(h, p)| (h, p[0]))
+        .collect();
     let mut hold_keys: Vec<(f32, Quat)> = Vec::with_capacity(2 * held.len());
     let mut mapped: Vec<f32> = Vec::new();
     for b in &mut clip.bones {
@@ -52,8 +61,11 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
         let c = &b.rotation;
         let (times, values) = (c.times(), c.values());
         hold_keys.clear();
+        // Holds come in time order: one forward walk over the keys finds each hold's pose
+        // (sampling from the cursor searches afresh where a hold goes back).
+        let mut cursor = 0;
         for h in &held {
-            let q = c.sample(h.old_end);
+            let q = c.sample_from(h.old_end, &mut cursor);
             hold_keys.push((h.old_end + h.shift, q));
             hold_keys.push((h.old_end + h.shift + h.extra, q));
         }
@@ -70,7 +82,7 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
             // The keys a hold comes before are those after a point in time: the keys
             // between consecutive such points move by the same running sum.
             let mut start = 0;
-            for (h, &p) in holds.iter().zip(&prefix) {
+            for &(h, p) in &steps {
                 let end = start + partition_near_front(&times[start..], |&t| !before(h, t));
                 mapped.extend(times[start..end].iter().map(|&t| t + p));
                 start = end;
