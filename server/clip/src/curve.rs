@@ -93,7 +93,10 @@ impl<T: Interpolate> Curve<T> {
                 return Err(ClipError::KeyOrder { index: i + 1 });
             }
         }
-        if let Some(index) = times.iter().position(|t| !t.is_finite()) {
+        // Strictly increasing times can only be infinite at the ends (a NaN or an infinity
+        // inside breaks the order): the first non-finite key is the first or the last.
+        let n = times.len();
+        if let Some(index) = [0, n - 1].into_iter().find(|&i| !times[i].is_finite()) {
             return Err(ClipError::KeyOrder { index });
         }
         let first = values[0];
@@ -372,6 +375,22 @@ mod tests {
         ));
         assert!(Curve::<f32>::new(vec![], vec![]).is_err());
         assert!(Curve::new(vec![0.0], vec![1.0_f32, 2.0]).is_err());
+        // Infinite key times, in order or not, at the ends or inside.
+        let inf = f32::INFINITY;
+        for (times, index) in [
+            (vec![-inf, 0.0, 1.0], 0),
+            (vec![0.0, 1.0, inf], 2),
+            (vec![inf], 0),
+            (vec![0.0, inf, 2.0], 2),
+            (vec![-inf, inf], 0),
+        ] {
+            let values = vec![0.0_f32; times.len()];
+            assert_eq!(
+                Curve::new(times.clone(), values).err(),
+                Some(ClipError::KeyOrder { index }),
+                "{times:?}"
+            );
+        }
     }
 
     #[test]
