@@ -382,7 +382,7 @@ pub fn eval_items_keyed(
     cursor: &mut KeyCursor,
 ) -> KeyChange {
     let last = cursor.last;
-    let Some((i, it, at)) = active(items, t) else {
+    let Some((i, it, at)) = active_near(items, t, last.map(|l| l.0)) else {
         if last.is_some() {
             return KeyChange::None;
         }
@@ -407,13 +407,25 @@ pub fn eval_items_keyed(
 /// The item of `items` in force at `t`, its index and the time it is evaluated at (its
 /// start before it begins, its end after it ends).
 fn active(items: &[Item], t: f32) -> Option<(usize, &Item, f32)> {
+    active_near(items, t, None)
+}
+
+/// [`active`], trying first the item at `hint` and the one after it (keys go forward in
+/// time, so the item in force is mostly the last key's or the next).
+fn active_near(items: &[Item], t: f32, hint: Option<usize>) -> Option<(usize, &Item, f32)> {
     let first = items.first()?;
     if t <= first.start() {
         return Some((0, first, first.start()));
     }
-    let i = items
-        .partition_point(|it| it.start() <= t)
-        .saturating_sub(1);
+    // Item `i` is in force when it has started and the next one has not (the index the
+    // search gives: the starts are in order).
+    let started = |it: &Item| it.start() <= t;
+    let in_force = |i: usize| started(&items[i]) && items.get(i + 1).is_none_or(|n| !started(n));
+    let i = match hint {
+        Some(h) if h < items.len() && in_force(h) => h,
+        Some(h) if h + 1 < items.len() && in_force(h + 1) => h + 1,
+        _ => items.partition_point(started).saturating_sub(1),
+    };
     let it = items.get(i)?;
     Some((i, it, t.min(it.end())))
 }
