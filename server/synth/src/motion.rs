@@ -837,13 +837,27 @@ impl Planner<'_> {
     }
 
     pub fn plan(&self, m: &Motion, st: &mut State, t: &mut f32, out: &mut Vec<Item>) {
+        self.plan_ending(m, st, t, out, &mut false);
+    }
+
+    /// [`Planner::plan`], keeping `ends_last` true exactly while `st.pose` is the pose of
+    /// `out`'s last item at its end, bit for bit (what [`end_pose`] would evaluate again): each
+    /// change of either sets it, what changes neither leaves it.
+    pub fn plan_ending(
+        &self,
+        m: &Motion,
+        st: &mut State,
+        t: &mut f32,
+        out: &mut Vec<Item>,
+        ends_last: &mut bool,
+    ) {
         let dur = self.duration(m);
         let t0 = *t;
         let t1 = t0 + dur;
         if self.passive && !motions_split(std::slice::from_ref(m)) && !targets_split(m) {
             // Nothing here addresses the passive hand: it holds while the other one moves.
             let to = st.pose.clone();
-            self.push(out, st, t0, t1, to, Path::Line, Profile::Linear);
+            *ends_last = self.push(out, st, t0, t1, to, Path::Line, Profile::Linear);
             *t = t1;
             return;
         }
@@ -872,12 +886,12 @@ impl Planner<'_> {
                 } else {
                     Profile::Targetted
                 };
-                self.push(out, st, t0, t1, to, path, profile);
+                *ends_last = self.push(out, st, t0, t1, to, path, profile);
             }
             MotionKind::Circular(c) => {
                 let path = self.circle_path(c, st);
                 let to = st.pose.clone();
-                self.push(out, st, t0, t1, to, path, Profile::Linear);
+                *ends_last = self.push(out, st, t0, t1, to, path, Profile::Linear);
             }
             MotionKind::Wrist { motion, size } => {
                 let (a1, a2, cycles, _) = wrist_table(*motion);
@@ -894,7 +908,7 @@ impl Planner<'_> {
                     cycles,
                 };
                 let to = st.pose.clone();
-                self.push(out, st, t0, t1, to, path, Profile::Linear);
+                *ends_last = self.push(out, st, t0, t1, to, path, Profile::Linear);
             }
             MotionKind::Fingerplay { digits } => {
                 let joints = self.fingerplay_joints(digits.as_ref().map(|d| d.as_slice()));
@@ -905,18 +919,18 @@ impl Planner<'_> {
                     cycles: 2.0,
                 };
                 let to = st.pose.clone();
-                self.push(out, st, t0, t1, to, path, Profile::Linear);
+                *ends_last = self.push(out, st, t0, t1, to, path, Profile::Linear);
             }
             MotionKind::ChangePosture { .. }
             | MotionKind::NoMotion
             | MotionKind::Cross(_)
             | MotionKind::Nonmanual { .. } => {
                 let to = st.pose.clone();
-                self.push(out, st, t0, t1, to, Path::Line, Profile::Targetted);
+                *ends_last = self.push(out, st, t0, t1, to, Path::Line, Profile::Targetted);
             }
             MotionKind::Seq(ms) => {
                 for c in ms {
-                    self.plan(c, st, t, out);
+                    self.plan_ending(c, st, t, out, ends_last);
                 }
             }
             MotionKind::Par(ms) => {
@@ -938,6 +952,7 @@ impl Planner<'_> {
                 }
                 let item = Item::par(t0, t1.max(t0 + 1e-3), start, parts);
                 item.eval_into(t1, &mut st.pose);
+                *ends_last = item.end() == t1;
                 st.cfg = cfg;
                 out.push(item);
             }
@@ -961,10 +976,10 @@ impl Planner<'_> {
                     ..self.clone_ref()
                 };
                 let mut tt = t0;
-                inner.plan(mine, st, &mut tt, out);
+                inner.plan_ending(mine, st, &mut tt, out, ends_last);
                 if tt < t1 - 1e-4 {
                     let to = st.pose.clone();
-                    self.push(out, st, tt, t1, to, Path::Line, Profile::Linear);
+                    *ends_last = self.push(out, st, tt, t1, to, Path::Line, Profile::Linear);
                 }
             }
             MotionKind::Repeat { motion, repetition } => {
@@ -991,17 +1006,19 @@ impl Planner<'_> {
                         Step::Motion => {
                             seg_start = st.clone();
                             let first = out.len();
-                            self.plan(motion, st, &mut tt, out);
+                            self.plan_ending(motion, st, &mut tt, out, ends_last);
                             if scale != 1.0 {
                                 scale_items(&mut out[first..], seg_start.pose.wrist, scale);
                                 st.pose = end_pose(&out[first..], &seg_start.pose);
+                                *ends_last = out.len() > first;
                             }
                             scale *= grow;
                         }
                         Step::Reverse => {
                             // Back along the same way, as long as the motion took.
                             let to = seg_start.pose.clone();
-                            self.push(out, st, tt, tt + d, to, Path::Line, Profile::Targetted);
+                            *ends_last =
+                                self.push(out, st, tt, tt + d, to, Path::Line, Profile::Targetted);
                             st.cfg = seg_start.cfg.clone();
                             tt += d;
                         }
@@ -1015,7 +1032,8 @@ impl Planner<'_> {
                                 shift_step *= step_grow;
                                 let mut to = start.pose.clone();
                                 to.wrist += shift;
-                                self.push(out, st, tt, tt + ret, to, Path::Line, Profile::Lax);
+                                *ends_last =
+                                    self.push(out, st, tt, tt + ret, to, Path::Line, Profile::Lax);
                                 st.cfg = start.cfg.clone();
                                 tt += ret;
                             }
@@ -1024,7 +1042,7 @@ impl Planner<'_> {
                 }
                 if tt < t1 - 1e-4 {
                     let to = st.pose.clone();
-                    self.push(out, st, tt, t1, to, Path::Line, Profile::Linear);
+                    *ends_last = self.push(out, st, tt, t1, to, Path::Line, Profile::Linear);
                 }
             }
             MotionKind::Target {
@@ -1231,6 +1249,7 @@ impl Planner<'_> {
                 ));
                 let item = Item::par(t0, t1.max(t0 + 1e-3), start, vec![inner, vec![fix_stroke]]);
                 item.eval_into(t1, &mut st.pose);
+                *ends_last = item.end() == t1;
                 st.cfg = cfg;
                 st.place = sub_place;
                 if let Some(l) = location
@@ -1267,6 +1286,8 @@ impl Planner<'_> {
         }
     }
 
+    /// Appends a stroke to `to` and moves the state to its end; true when it did, false when
+    /// the time is too short for one and the state only jumps to `to`.
     #[allow(clippy::too_many_arguments)]
     fn push(
         &self,
@@ -1277,10 +1298,10 @@ impl Planner<'_> {
         to: HandPose,
         path: Path,
         profile: Profile,
-    ) {
+    ) -> bool {
         if t1 <= t0 + 1e-5 {
             st.pose = to;
-            return;
+            return false;
         }
         let dist = (to.wrist - st.pose.wrist).length();
         let profile = profile.limited(
@@ -1292,6 +1313,7 @@ impl Planner<'_> {
         let s = Stroke::new(t0, t1, st.pose.clone(), to, path, profile);
         s.eval_into(t1, &mut st.pose);
         out.push(Item::Stroke(s));
+        true
     }
 
     fn directed_end(&self, d: &DirectedMotion, from: &HandPose) -> HandPose {

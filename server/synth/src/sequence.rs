@@ -471,6 +471,8 @@ fn plan_manual(
     let t_motion = start + trans;
     let mut items: [Vec<Item>; 2] = [Vec::new(), Vec::new()];
     let mut ends = [t_motion, t_motion];
+    // Each hand's pose at the end of its last item where planning left it there.
+    let mut known_end: [Option<HandPose>; 2] = [None, None];
     // The non-dominant hand first: the dominant hand may aim at it.
     for h in [1usize, 0] {
         let partner_items = if h == 0 {
@@ -537,6 +539,8 @@ fn plan_manual(
             cfg: std::mem::take(&mut cfg[h]),
             place: None,
         };
+        // The transition's end is evaluated, not assumed to be `target`.
+        let mut ends_last = false;
         for mo in &m.motions {
             if out_of_phase && !stays_in_phase(mo) {
                 // Out of phase: the other hand performs each motion backwards, from its end
@@ -545,6 +549,7 @@ fn plan_manual(
                 let t_start = t;
                 let mut part = Vec::new();
                 p.plan(mo, &mut state, &mut t, &mut part);
+                ends_last = false;
                 if t > t_start + 1e-4 && !part.is_empty() {
                     let reversed = Item::Reversed {
                         t0: t_start,
@@ -586,7 +591,7 @@ fn plan_manual(
                     // After a backwards motion the hand is where that motion began.
                     state.pose = motion::end_pose(&items[h], &target_kept);
                 }
-                p.plan(mo, &mut state, &mut t, &mut items[h]);
+                p.plan_ending(mo, &mut state, &mut t, &mut items[h], &mut ends_last);
             }
         }
         if out_of_phase {
@@ -597,6 +602,10 @@ fn plan_manual(
             }
         }
         ends[h] = t;
+        // An out-of-phase hand's items are rearranged after planning: its end is evaluated.
+        if ends_last && !out_of_phase {
+            known_end[h] = Some(state.pose);
+        }
         if let Some(back) = partner_items {
             items[1] = back;
         }
@@ -609,7 +618,9 @@ fn plan_manual(
     // item's at its end: the hold's when one was added (evaluated, as keying will, rather than
     // assumed equal to where it starts), else the one just worked out.
     let end_pose = [0, 1].map(|h| {
-        let last = motion::end_pose(&items[h], &prev[h]);
+        let last = known_end[h]
+            .take()
+            .unwrap_or_else(|| motion::end_pose(&items[h], &prev[h]));
         let last_t = items[h].last().map_or(start, Item::end);
         if last_t < end - 1e-4 {
             let hold = Stroke::new(last_t, end, last.clone(), last, Path::Line, Profile::Linear);
