@@ -851,7 +851,20 @@ impl Planner<'_> {
         out: &mut Vec<Item>,
         ends_last: &mut bool,
     ) {
-        let dur = self.duration(m);
+        self.plan_timed(m, self.duration(m), st, t, out, ends_last);
+    }
+
+    /// [`Planner::plan_ending`] of `m` lasting `dur`, its [`Planner::duration`] where the caller
+    /// has it already (each performance of a repeated motion).
+    fn plan_timed(
+        &self,
+        m: &Motion,
+        dur: f32,
+        st: &mut State,
+        t: &mut f32,
+        out: &mut Vec<Item>,
+        ends_last: &mut bool,
+    ) {
         let t0 = *t;
         let t1 = t0 + dur;
         if self.passive && !motions_split(std::slice::from_ref(m)) && !targets_split(m) {
@@ -942,18 +955,21 @@ impl Planner<'_> {
                 };
                 let start = st.pose.clone();
                 let mut parts = Vec::new();
-                let mut cfg = st.cfg.clone();
+                // The last part that changes the configuration gives it (moved, not copied).
+                let mut cfg = None;
                 for c in ms {
                     let (sub, items) = inner.plan_on_copy(c, st, t0);
                     if sub.cfg != st.cfg {
-                        cfg = sub.cfg.clone();
+                        cfg = Some(sub.cfg);
                     }
                     parts.push(items);
                 }
                 let item = Item::par(t0, t1.max(t0 + 1e-3), start, parts);
                 item.eval_into(t1, &mut st.pose);
                 *ends_last = item.end() == t1;
-                st.cfg = cfg;
+                if let Some(cfg) = cfg {
+                    st.cfg = cfg;
+                }
                 out.push(item);
             }
             MotionKind::Split {
@@ -1006,7 +1022,7 @@ impl Planner<'_> {
                         Step::Motion => {
                             seg_start = st.clone();
                             let first = out.len();
-                            self.plan_ending(motion, st, &mut tt, out, ends_last);
+                            self.plan_timed(motion, d, st, &mut tt, out, ends_last);
                             if scale != 1.0 {
                                 scale_items(&mut out[first..], seg_start.pose.wrist, scale);
                                 st.pose = end_pose(&out[first..], &seg_start.pose);
@@ -1062,15 +1078,12 @@ impl Planner<'_> {
                 } = sub;
                 let inner_changed = cfg != st.cfg;
                 let home = sub_place.or(self.home);
-                let mut tmp = cfg.clone();
+                // Applied in place: what addresses no item of this hand leaves `cfg` as it is.
                 let changed = if self.passive {
-                    posture::apply_split_items(&mut tmp, hand_configs, self.hand)
+                    posture::apply_split_items(&mut cfg, hand_configs, self.hand)
                 } else {
-                    posture::apply_items(&mut tmp, hand_configs, self.hand)
+                    posture::apply_items(&mut cfg, hand_configs, self.hand)
                 };
-                if changed {
-                    cfg = tmp;
-                }
                 // A hand whose orientation was written literally (split) stays literal until a
                 // shared orientation is given for both hands.
                 let shared_orientation = hand_configs.iter().any(|i| {
