@@ -249,14 +249,21 @@ impl Rig {
                 * Quat::from_rotation_y(-splay)
                 * Quat::from_rotation_x(twist);
             let base = geo.parent_hand * in_hand * hand_inv;
-            let hinge = |b: f32| geo.hinge * Quat::from_rotation_z(b) * geo.hinge_inv;
+            let hinge = |b: f32| (geo.hinge * Quat::from_rotation_z(b) * geo.hinge_inv).normalize();
+            let mid = hinge(b2);
+            // Both hinges bent alike (a straight finger, most often) turn alike, bit for bit.
+            let end = if b3.to_bits() == b2.to_bits() {
+                mid
+            } else {
+                hinge(b3)
+            };
             let at = 3 + 4 * k;
             if let Some(s) = r.get_mut(at..at + 4) {
                 s.copy_from_slice(&[
                     Quat::IDENTITY, // metacarpal, set below
                     base.normalize(),
-                    hinge(b2).normalize(),
-                    hinge(b3).normalize(),
+                    mid,
+                    end,
                 ]);
             }
         }
