@@ -843,7 +843,7 @@ impl Planner<'_> {
     /// [`Planner::plan`], keeping `ends_last` true exactly while `st.pose` is the pose of
     /// `out`'s last item at its end, bit for bit (what [`end_pose`] would evaluate again): each
     /// change of either sets it, what changes neither leaves it.
-    pub fn plan_ending(
+    pub(crate) fn plan_ending(
         &self,
         m: &Motion,
         st: &mut State,
