@@ -37,92 +37,155 @@ pub fn solve(
 #[derive(Debug, Clone, Copy)]
 pub struct Prepared {
     shoulder: Vec3,
-    clavicle_rot: Quat,
+    clavicle_inv: Quat,
     upper_len: f32,
     fore_len: f32,
+    /// The clamp of the shoulder-to-wrist distance (NEAR and FAR of the reach, and never
+    /// folded to the triangle's degenerate side).
+    near: f32,
+    far: f32,
     pole: Vec3,
-    upper: Frame,
-    lower: Frame,
+    /// World rotations of the upper arm and forearm relative to the arm-plane frame, and the
+    /// elbow's local rotation, each a turn about the hinge.
+    upper: HingeTurn,
+    lower: HingeTurn,
+    bend: HingeTurn,
 }
 
-/// A bone's frame matrix of its local (axis, hinge) pair, transposed.
+/// A rotation `before · ry(θ) · after` with `ry` the turn about the local y axis (the hinge):
+/// linear in ry's two components (cos θ/2, sin θ/2), so two quaternions made once give it.
 #[derive(Debug, Clone, Copy)]
-struct Frame {
-    local_t: Mat3,
+struct HingeTurn {
+    cos: Quat,
+    sin: Quat,
 }
 
-impl Frame {
-    fn new(axis: Vec3, hinge: Vec3) -> Self {
-        let h = (hinge - axis * hinge.dot(axis)).normalize_or_zero();
-        let local = Mat3::from_cols(axis, h, axis.cross(h));
+impl HingeTurn {
+    fn new(before: Quat, after: Quat) -> Self {
         Self {
-            local_t: local.transpose(),
+            cos: before * after,
+            sin: before * Quat::from_xyzw(0.0, 1.0, 0.0, 0.0) * after,
         }
     }
+
+    /// The rotation at the half angle whose (cos, sin) is `half`.
+    fn at(&self, half: (f32, f32)) -> Quat {
+        self.cos * half.0 + self.sin * half.1
+    }
+}
+
+/// The rotation of a bone's local frame (axis, hinge, axis × hinge).
+fn local_frame(axis: Vec3, hinge: Vec3) -> Quat {
+    let h = (hinge - axis * hinge.dot(axis)).normalize_or_zero();
+    Quat::from_mat3(&Mat3::from_cols(axis, h, axis.cross(h)))
 }
 
 impl Prepared {
     /// The constants of `hand`'s arm (`rest` as for [`solve`]).
     pub fn new(sk: &Skeleton, rest: &World, hand: Hand) -> Self {
         let arm = &sk.arms[hand.index()];
+        let (a, b) = (arm.upper_len, arm.fore_len);
+        let reach = a + b;
+        let upper = local_frame(arm_axis(sk, arm.lower), arm.hinge_upper);
+        let lower = local_frame(arm_axis(sk, arm.wrist), arm.hinge_lower);
         Self {
             shoulder: rest.pos[arm.upper],
-            clavicle_rot: rest.rot[arm.clavicle],
-            upper_len: arm.upper_len,
-            fore_len: arm.fore_len,
+            clavicle_inv: rest.rot[arm.clavicle].conjugate(),
+            upper_len: a,
+            fore_len: b,
+            near: ((a - b).abs() + 1e-3).max(NEAR * reach),
+            far: FAR * reach,
             pole: elbow_pole(hand),
-            upper: Frame::new(arm_axis(sk, arm.lower), arm.hinge_upper),
-            lower: Frame::new(arm_axis(sk, arm.wrist), arm.hinge_lower),
+            upper: HingeTurn::new(Quat::IDENTITY, upper.conjugate()),
+            lower: HingeTurn::new(Quat::IDENTITY, lower.conjugate()),
+            bend: HingeTurn::new(upper, lower.conjugate()),
         }
     }
 
     /// [`solve`] for this arm.
+    ///
+    /// The arm lies in the plane of u (shoulder to wrist) and p (towards the pole), with hinge
+    /// n = p × u; in the frame B = (u, n, u × n) the upper arm is B turned by −α about n and
+    /// the forearm B turned by β (α, β the triangle's angles at shoulder and wrist), so each
+    /// bone's world rotation is B's quaternion times a [`HingeTurn`], and the elbow's local
+    /// rotation, the turn by α + β, does not depend on B at all. n is the plane's normal
+    /// however straight the arm, so no straight-arm case is needed.
     pub fn solve(&self, wrist_target: Vec3, hand_rot: Quat) -> ArmPose {
-        let shoulder = self.shoulder;
-        let clavicle_rot = self.clavicle_rot;
         let (a, b) = (self.upper_len, self.fore_len);
-        let mut d = wrist_target - shoulder;
-        let reach = a + b;
-        let min = ((a - b).abs() + 1e-3).max(NEAR * reach);
-        let mut dist = d.length();
-        if dist < 1e-6 {
-            d = Vec3::new(0.0, -1.0, 0.0);
-            dist = min;
-        }
-        let dist_c = dist.clamp(min, FAR * reach);
-        let u = d / dist;
-        let x = (a * a - b * b + dist_c * dist_c) / (2.0 * dist_c);
-        let r = (a * a - x * x).max(0.0).sqrt();
-        let pole = self.pole;
-        let mut perp = pole - u * pole.dot(u);
-        if perp.length() < 1e-4 {
-            perp = Vec3::NEG_Z - u * (-u.z);
-        }
-        let perp = perp.normalize_or_zero();
-        let elbow = shoulder + u * x + perp * r;
-        let wrist = shoulder + u * dist_c;
-        let ud = (elbow - shoulder).normalize_or_zero();
-        let fd = (wrist - elbow).normalize_or_zero();
-        let mut n = ud.cross(fd);
-        // n = ud × fd is already perpendicular to both bones; only the straight-arm fallback
-        // (ud × perp) has to be made perpendicular to the forearm.
-        let straight = n.length() < 1e-4;
-        if straight {
-            n = ud.cross(perp);
-        }
-        let n = n.normalize_or_zero();
-        let upper_world = frame_rotation_prepared(&self.upper, ud, n);
-        let lower_world = if straight {
-            frame_rotation_prepared(&self.lower, fd, (n - fd * n.dot(fd)).normalize_or_zero())
+        let d = wrist_target - self.shoulder;
+        let dist = d.length();
+        // A target at the shoulder: reach straight down, as near as allowed.
+        let (u, dist) = if dist < 1e-6 {
+            (Vec3::NEG_Y, self.near)
         } else {
-            frame_rotation_prepared(&self.lower, fd, n)
+            (d / dist, dist)
         };
+        let dist = dist.clamp(self.near, self.far);
+        let x = (a * a - b * b + dist * dist) / (2.0 * dist);
+        let r = (a * a - x * x).max(0.0).sqrt();
+        let p = pole_side(u, self.pole);
+        let n = p.cross(u);
+        let frame = Quat::from_rotation_axes(u, n, u.cross(n));
+        let at_shoulder = half_angle(x, r, a);
+        let at_wrist = half_angle(dist - x, r, b);
+        let (upper_world, upper_flip) =
+            signed_as_from_mat3(frame * self.upper.at((at_shoulder.0, -at_shoulder.1)));
+        let (lower_world, lower_flip) = signed_as_from_mat3(frame * self.lower.at(at_wrist));
+        let bend = self.bend.at(half_angle_sum(at_shoulder, at_wrist));
+        let bend = if upper_flip == lower_flip {
+            bend
+        } else {
+            -bend
+        };
+        // Unit to rounding already; normalised so that chains of them stay unit to an ulp
+        // (a world rotation a few ulps short is 1e-3 rad off through acos).
         ArmPose {
-            upper: (clavicle_rot.inverse() * upper_world).normalize(),
-            lower: (upper_world.inverse() * lower_world).normalize(),
-            wrist: (lower_world.inverse() * hand_rot).normalize(),
+            upper: (self.clavicle_inv * upper_world).normalize(),
+            lower: bend.normalize(),
+            wrist: (lower_world.conjugate() * hand_rot).normalize(),
         }
     }
+}
+
+/// The unit direction across `u` (unit) towards the elbow's `pole`, or towards −z where the
+/// pole is along `u`.
+fn pole_side(u: Vec3, pole: Vec3) -> Vec3 {
+    let perp = pole - u * pole.dot(u);
+    let len = perp.length();
+    if len < 1e-4 {
+        (Vec3::NEG_Z - u * (-u.z)).normalize_or_zero()
+    } else {
+        perp / len
+    }
+}
+
+/// (cos, sin) of half the triangle angle θ between sides `hyp` and the one `adj` is
+/// measured along, with `opp` the height: (1 + cos θ, sin θ) = 2 cos θ/2 (cos θ/2, sin θ/2),
+/// and (hyp + adj, opp) is that times `hyp`.
+fn half_angle(adj: f32, opp: f32, hyp: f32) -> (f32, f32) {
+    let c = hyp + adj;
+    let k = (c * c + opp * opp).sqrt().recip();
+    (c * k, opp * k)
+}
+
+/// (cos, sin) of the sum of two half angles given by their (cos, sin).
+fn half_angle_sum(p: (f32, f32), q: (f32, f32)) -> (f32, f32) {
+    (p.0 * q.0 - p.1 * q.1, p.1 * q.0 + p.0 * q.1)
+}
+
+/// `q` or `−q`, the one `Quat::from_mat3` gives for q's rotation (it makes positive the
+/// component its branch solves for: x or y where x² + y² ≥ ½, else z or w, the larger of
+/// each pair), with whether it flipped; keeps the keys' signs those of the matrix solve.
+fn signed_as_from_mat3(q: Quat) -> (Quat, bool) {
+    let (x2, y2, z2, w2) = (q.x * q.x, q.y * q.y, q.z * q.z, q.w * q.w);
+    let lead = if x2 + y2 >= z2 + w2 {
+        if x2 >= y2 { q.x } else { q.y }
+    } else if z2 >= w2 {
+        q.z
+    } else {
+        q.w
+    };
+    if lead < 0.0 { (-q, true) } else { (q, false) }
 }
 
 /// A [`Prepared`] arm solved target after target, as keying does: a target that repeats the
@@ -162,14 +225,6 @@ fn elbow_pole(hand: Hand) -> Vec3 {
 fn arm_axis(sk: &Skeleton, child: usize) -> Vec3 {
     let v = sk.offsets[child].normalize_or_zero();
     if v == Vec3::ZERO { Vec3::X } else { v }
-}
-
-/// The rotation taking the local pair (axis, hinge) of `local` to the world pair
-/// (axis_w, hinge_w), both unit and perpendicular. Not normalised: [`Prepared::solve`]
-/// normalises what it makes of it.
-fn frame_rotation_prepared(local: &Frame, axis_w: Vec3, hinge_w: Vec3) -> Quat {
-    let world = Mat3::from_cols(axis_w, hinge_w, axis_w.cross(hinge_w));
-    Quat::from_mat3(&(world * local.local_t))
 }
 
 /// The wrist position an arm pose gives (forward kinematics of the driven chain).
@@ -213,6 +268,47 @@ mod tests {
                 prepared.solve(target, rot),
                 "{target} {rot}"
             );
+        }
+    }
+
+    /// The solved bones lie along the arm triangle in the plane of the target and the elbow
+    /// pole, turning about one hinge normal to it, for targets inside, beyond and short of the
+    /// reach, and at the shoulder itself (straight down, as near as allowed).
+    #[test]
+    fn solved_bones_follow_the_arm_plane_about_one_hinge() {
+        let sk = crate::testing::tiny_skeleton();
+        let rest = sk.world(&sk.bind);
+        let arm = &sk.arms[0];
+        let prepared = Prepared::new(&sk, &rest, Hand::Dominant);
+        let shoulder = prepared.shoulder;
+        for offset in [
+            Vec3::new(0.1, -0.3, 0.3),
+            Vec3::new(-0.1, 0.1, 0.35),
+            Vec3::new(0.0, -2.0, 0.1),
+            Vec3::new(0.01, 0.0, 0.01),
+            Vec3::ZERO,
+        ] {
+            let pose = prepared.solve(shoulder + offset, Quat::IDENTITY);
+            let ru = rest.rot[arm.clavicle] * pose.upper;
+            let rl = ru * pose.lower;
+            let elbow = shoulder + ru * sk.offsets[arm.lower];
+            let wrist = elbow + rl * sk.offsets[arm.wrist];
+            let u = if offset == Vec3::ZERO {
+                Vec3::NEG_Y
+            } else {
+                offset.normalize()
+            };
+            let reach = (wrist - shoulder).dot(u);
+            assert!((wrist - shoulder - u * reach).length() < 1e-5, "{offset}");
+            assert!(reach >= prepared.near - 1e-5 && reach <= prepared.far + 1e-5);
+            let hinge = ru * arm.hinge_upper;
+            assert!((rl * arm.hinge_lower - hinge).length() < 1e-5, "{offset}");
+            let normal = prepared.pole.cross(u).normalize();
+            assert!(
+                (hinge - normal).length() < 1e-5,
+                "{offset}: {hinge} {normal}"
+            );
+            assert!((elbow - shoulder).dot(normal).abs() < 1e-5, "{offset}");
         }
     }
 }
