@@ -61,10 +61,20 @@ struct HingeTurn {
 }
 
 impl HingeTurn {
-    fn new(before: Quat, after: Quat) -> Self {
+    /// `ry(θ) · after`: the sin part is j · after, a permutation of its components.
+    fn then(after: Quat) -> Self {
         Self {
-            cos: before * after,
-            sin: before * Quat::from_xyzw(0.0, 1.0, 0.0, 0.0) * after,
+            cos: after,
+            sin: Quat::from_xyzw(after.z, after.w, -after.x, -after.y),
+        }
+    }
+
+    /// `before · ry(θ) · after`.
+    fn between(before: Quat, after: Quat) -> Self {
+        let turn = Self::then(after);
+        Self {
+            cos: before * turn.cos,
+            sin: before * turn.sin,
         }
     }
 
@@ -96,9 +106,9 @@ impl Prepared {
             near: ((a - b).abs() + 1e-3).max(NEAR * reach),
             far: FAR * reach,
             pole: elbow_pole(hand),
-            upper: HingeTurn::new(Quat::IDENTITY, upper.conjugate()),
-            lower: HingeTurn::new(Quat::IDENTITY, lower.conjugate()),
-            bend: HingeTurn::new(upper, lower.conjugate()),
+            upper: HingeTurn::then(upper.conjugate()),
+            lower: HingeTurn::then(lower.conjugate()),
+            bend: HingeTurn::between(upper, lower.conjugate()),
         }
     }
 
