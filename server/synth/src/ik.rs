@@ -130,7 +130,9 @@ impl Prepared {
         } else {
             (d / dist, dist)
         };
-        let dist = dist.clamp(self.near, self.far);
+        // Not `clamp`: it panics when near > far, which an avatar with a forearm almost
+        // nothing long gives.
+        let dist = dist.max(self.near).min(self.far);
         let x = (a * a - b * b + dist * dist) / (2.0 * dist);
         let r = (a * a - x * x).max(0.0).sqrt();
         let p = pole_side(u, self.pole);
@@ -320,5 +322,25 @@ mod tests {
             );
             assert!((elbow - shoulder).dot(normal).abs() < 1e-5, "{offset}");
         }
+    }
+
+    /// An avatar whose forearm is almost nothing long (the near limit past the far one) is
+    /// solved, not a panic.
+    #[test]
+    fn a_forearm_of_no_length_is_solved() {
+        let mut asd = crate::testing::tiny_asd();
+        for j in &mut asd.joints {
+            if j.name.ends_with("WRI") {
+                j.position = Vec3::new(0.0, 0.0, 1e-3);
+            }
+        }
+        let sk = Skeleton::from_asd(&asd).unwrap();
+        let rest = sk.world(&sk.bind);
+        let arm = Prepared::new(&sk, &rest, Hand::Dominant);
+        let pose = arm.solve(
+            rest.pos[sk.arms[0].upper] + Vec3::new(0.1, -0.2, 0.2),
+            Quat::IDENTITY,
+        );
+        assert!(pose.upper.is_finite() && pose.lower.is_finite() && pose.wrist.is_finite());
     }
 }
