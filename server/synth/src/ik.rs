@@ -14,6 +14,16 @@ pub struct ArmPose {
     pub wrist: Quat,
 }
 
+impl ArmPose {
+    /// Puts these rotations into `local`, the local rotations of every joint, at `arm`'s
+    /// driven joints.
+    pub fn set(&self, arm: &Arm, local: &mut [Quat]) {
+        local[arm.upper] = self.upper;
+        local[arm.lower] = self.lower;
+        local[arm.wrist] = self.wrist;
+    }
+}
+
 /// Shortest shoulder-to-wrist distance kept, as a fraction of full reach (config
 /// `reachNearHard`), and the largest (an elbow never locks fully straight).
 const NEAR: f32 = 0.16;

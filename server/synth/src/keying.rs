@@ -292,11 +292,9 @@ fn key(
             );
             // Where nothing changed, `local` and the finger keys hold this key already.
             if change != KeyChange::None {
-                let arm = &sk.arms[h];
-                let ap = arms[h].solve(pose.wrist, pose.rot);
-                local[arm.upper] = ap.upper;
-                local[arm.lower] = ap.lower;
-                local[arm.wrist] = ap.wrist;
+                arms[h]
+                    .solve(pose.wrist, pose.rot)
+                    .set(&sk.arms[h], &mut local);
             }
             if change == KeyChange::HandAndFingers {
                 fingers[h].push(i, &pose.fingers);
@@ -468,15 +466,8 @@ pub(crate) fn compress(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Qu
         if nearly_still(q0, vals[i], next, s) {
             return true;
         }
-        // The short-arc lerp from `q0` to `next`, normalised twice: glam's `Quat::lerp` of the
-        // flipped `next` (its own dot product then flips nothing) written out, the dot product
-        // computed once (`lerp` flips by the sign bit of the same sum, −0.0 included).
-        let end = if q0.dot(next).is_sign_negative() {
-            -next
-        } else {
-            next
-        };
-        let guess = (q0 * (1.0 - s) + end * s).normalize().normalize();
+        let b = if q0.dot(next) < 0.0 { -next } else { next };
+        let guess = q0.lerp(b, s).normalize();
         same_rotation(guess, vals[i], 1e-8)
     };
     // With `q0` unit, a key equal to it between two equal ones is dropped by the tests below

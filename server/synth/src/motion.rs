@@ -232,9 +232,7 @@ impl Item {
     /// keeps its handshape without finger play, parallel parts that all do.
     fn fixed_fingers(&self) -> bool {
         match self {
-            Item::Stroke(s) => {
-                s.fingers == FingerChange::Keep && !matches!(s.path, Path::Fingers { .. })
-            }
+            Item::Stroke(s) => s.keeps_fingers(),
             Item::Par { keeps_fingers, .. } => keeps_fingers.iter().all(|&k| k),
             Item::Reversed { .. } => false,
         }
@@ -314,11 +312,7 @@ impl Item {
 /// keep the handshape they start in, which is `fingers` (anything else may change them).
 fn keeps_fingers(items: &[Item], fingers: &[Quat]) -> bool {
     items.iter().all(|it| match it {
-        Item::Stroke(s) => {
-            s.fingers == FingerChange::Keep
-                && !matches!(s.path, Path::Fingers { .. })
-                && s.from.fingers == fingers
-        }
+        Item::Stroke(s) => s.keeps_fingers() && s.from.fingers == fingers,
         Item::Par { .. } | Item::Reversed { .. } => false,
     })
 }
@@ -371,8 +365,8 @@ pub struct KeyCursor {
 /// spare poses for parallel parts, kept between calls), `cursor` kept between the keys of
 /// one timeline. What cannot have changed since the last key is not evaluated again: nothing
 /// while the same item is evaluated at the same time (before the first item, after the last,
-/// no items) or holds still, the fingers while the item in force leaves them as they were. `out` is left
-/// holding the last key's values there, which are the values at `t`.
+/// no items) or holds still, the fingers while the item in force leaves them as they were.
+/// `out` is left holding the last key's values there, which are the values at `t`.
 pub fn eval_items_keyed(
     items: &[Item],
     t: f32,
@@ -473,6 +467,12 @@ impl Stroke {
             profile,
             fingers,
         }
+    }
+
+    /// Whether the stroke leaves the fingers as it starts with them: it keeps its handshape and
+    /// plays no fingers.
+    fn keeps_fingers(&self) -> bool {
+        self.fingers == FingerChange::Keep && !matches!(self.path, Path::Fingers { .. })
     }
 
     /// Makes the stroke end in `to` instead.
@@ -1950,13 +1950,28 @@ fn perpendicular(axis: Vec3, v: Vec3) -> Vec3 {
 /// Whether a motion's split parts address the hands separately (a split motion somewhere
 /// inside it).
 pub fn motions_split(ms: &[Motion]) -> bool {
-    ms.iter().any(|m| match &m.kind {
-        MotionKind::Split { .. } => true,
-        MotionKind::Par(v) | MotionKind::Seq(v) => motions_split(v),
-        MotionKind::Repeat { motion, .. } | MotionKind::Target { motion, .. } => {
-            motions_split(std::slice::from_ref(motion))
-        }
-        _ => false,
+    any_motion(ms, &|m| matches!(m.kind, MotionKind::Split { .. }))
+}
+
+/// Whether some motion in `ms` or inside one of them (parts, sequences, repetitions, targets,
+/// split parts) is one that `found` is true of.
+pub(crate) fn any_motion(ms: &[Motion], found: &impl Fn(&Motion) -> bool) -> bool {
+    ms.iter().any(|m| {
+        found(m)
+            || match &m.kind {
+                MotionKind::Par(v) | MotionKind::Seq(v) => any_motion(v, found),
+                MotionKind::Repeat { motion, .. } | MotionKind::Target { motion, .. } => {
+                    any_motion(std::slice::from_ref(motion), found)
+                }
+                MotionKind::Split {
+                    dominant,
+                    nondominant,
+                } => {
+                    any_motion(std::slice::from_ref(dominant), found)
+                        || any_motion(std::slice::from_ref(nondominant), found)
+                }
+                _ => false,
+            }
     })
 }
 

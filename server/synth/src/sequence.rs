@@ -658,19 +658,8 @@ fn make_planner<'a>(
 
 /// Whether some motion is a target (a change of posture, perhaps of handshape).
 fn has_target(ms: &[signcast_sigml::document::Motion]) -> bool {
-    use signcast_sigml::document::MotionKind as K;
-    ms.iter().any(|m| match &m.kind {
-        K::Target { .. } => true,
-        K::Par(v) | K::Seq(v) => has_target(v),
-        K::Repeat { motion, .. } => has_target(std::slice::from_ref(motion)),
-        K::Split {
-            dominant,
-            nondominant,
-        } => {
-            has_target(std::slice::from_ref(dominant))
-                || has_target(std::slice::from_ref(nondominant))
-        }
-        _ => false,
+    motion::any_motion(ms, &|m| {
+        matches!(m.kind, signcast_sigml::document::MotionKind::Target { .. })
     })
 }
 
@@ -722,11 +711,8 @@ fn other_arm_site(rig: &Rig, b: &BodyLocation, pose: &HandPose) -> Option<Vec3> 
     let name = location::body_arm_site(b.location?, b.side)?;
     let sk = &rig.sk;
     let arm = &sk.arms[Hand::Nondominant.index()];
-    let ap = crate::ik::solve(sk, &rig.rest, Hand::Nondominant, pose.wrist, pose.rot);
     let mut local = sk.bind.clone();
-    local[arm.upper] = ap.upper;
-    local[arm.lower] = ap.lower;
-    local[arm.wrist] = ap.wrist;
+    crate::ik::solve(sk, &rig.rest, Hand::Nondominant, pose.wrist, pose.rot).set(arm, &mut local);
     let world = sk.world(&local);
     location::with_side(name, Hand::Nondominant, |n| sk.site_world(&world, n))
 }

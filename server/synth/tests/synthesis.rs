@@ -60,9 +60,7 @@ fn ik_reaches_targets_inside_the_arm_and_sets_the_hand_rotation() {
         let pose = ik::solve(sk, &rig.rest, Hand::Dominant, target, hand_rot);
         let mut local = sk.bind.clone();
         let arm = &sk.arms[0];
-        local[arm.upper] = pose.upper;
-        local[arm.lower] = pose.lower;
-        local[arm.wrist] = pose.wrist;
+        pose.set(arm, &mut local);
         let w = sk.world(&local);
         assert!(
             (w.pos[arm.wrist] - target).length() < 1e-3,
