@@ -151,10 +151,13 @@ fn worker(rx: &Mutex<std_mpsc::Receiver<(Job, Ticket, Reply)>>, models: &ModelCa
         let Ok((job, ticket, reply)) = next else {
             return;
         };
-        if let Err(e) = run(&job, &mut renderer, models, &reply) {
+        // The place is given back before the last piece goes out: a client that has its
+        // answer and asks again at once must find it free.
+        let mut ticket = Some(ticket);
+        if let Err(e) = run(&job, &mut renderer, models, &reply, &mut ticket) {
+            ticket.take();
             let _ = reply.blocking_send(Err(e));
         }
-        drop(ticket);
     }
 }
 
@@ -163,6 +166,7 @@ fn run(
     renderer: &mut Option<Renderer>,
     models: &ModelCache,
     reply: &Reply,
+    ticket: &mut Option<Ticket>,
 ) -> Result<(), ApiError> {
     let model = model_for(&job.avatar, models)?;
     let renderer = match renderer {
@@ -182,6 +186,7 @@ fn run(
                     .render_clip(&model, &job.clip, &job.settings, &mut sink)
                     .map_err(render_error)?;
             }
+            ticket.take();
             let _ = reply.blocking_send(Ok(Piece {
                 data: out,
                 frame: 0,
@@ -191,6 +196,7 @@ fn run(
         Format::Png => {
             let mut sink = PngChunks {
                 reply,
+                ticket,
                 info: None,
                 png: Vec::new(),
             };
@@ -267,6 +273,8 @@ impl FrameSink for Cancellable<'_> {
 /// Sends each frame as a PNG as soon as it is drawn.
 struct PngChunks<'a> {
     reply: &'a Reply,
+    /// Given back just before the last frame is sent.
+    ticket: &'a mut Option<Ticket>,
     info: Option<VideoInfo>,
     png: Vec<u8>,
 }
@@ -299,6 +307,9 @@ impl FrameSink for PngChunks<'_> {
             frame: u32::try_from(frame.index).unwrap_or(u32::MAX),
             last: frame.index + 1 >= info.frame_count,
         };
+        if piece.last {
+            self.ticket.take();
+        }
         self.reply.blocking_send(Ok(piece)).map_err(|_| cancelled())
     }
 
