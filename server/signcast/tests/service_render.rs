@@ -51,6 +51,13 @@ fn post_bytes(addr: SocketAddr, path: &str, json: &serde_json::Value) -> (u16, S
     (status, mime, out[split + 4..].to_vec())
 }
 
+/// True when the server's /metrics has exactly this line.
+fn metric_line(addr: SocketAddr, line: &str) -> bool {
+    let (status, text) = support::http("GET", addr, "/metrics", &[], b"");
+    assert_eq!(status, 200);
+    text.lines().any(|l| l == line)
+}
+
 fn render_body(signs: usize, format: &str, width: u32, height: u32) -> serde_json::Value {
     json!({"avatar": "default", "sigml": sigml(signs), "fps": 25, "width": width,
            "height": height, "camera": "upper-body", "format": format})
@@ -230,7 +237,13 @@ async fn a_full_render_queue_is_refused_while_streams_keep_flowing() {
         finished.store(true, Ordering::SeqCst);
         r
     });
-    tokio::time::sleep(Duration::from_millis(500)).await;
+    // Wait until the server has taken it (a fixed sleep lost this race on a loaded machine).
+    let mut waited = 0;
+    while !metric_line(addr, "signcast_renders 1") {
+        assert!(waited < 600, "the long render was never admitted");
+        waited += 1;
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
 
     let (status, v) = post_json(addr, "/v1/render", &render_body(1, "mp4", 320, 180));
     if status == 503 {
@@ -295,7 +308,8 @@ async fn a_full_render_queue_is_refused_while_streams_keep_flowing() {
         .unwrap();
     assert_eq!(status, 200);
     assert_mp4(&mp4);
-    // The worker is free again.
+    // The worker is free again, and already free when the answer arrives.
+    assert!(metric_line(addr, "signcast_renders 0"));
     let (status, _, mp4) = tokio::task::spawn_blocking(move || {
         post_bytes(addr, "/v1/render", &render_body(1, "mp4", 160, 90))
     })

@@ -189,11 +189,13 @@ async fn ready(State(app): State<App>) -> Response {
 }
 
 async fn metrics(State(app): State<App>) -> Response {
-    (
-        [(header::CONTENT_TYPE, "text/plain; version=0.0.4")],
-        app.metrics.render(),
-    )
-        .into_response()
+    let mut text = app.metrics.render();
+    // The pool counts its own places; the gauge is read from it rather than kept twice.
+    text.push_str(&format!(
+        "# HELP signcast_renders Renders running or waiting for a worker.\n# TYPE signcast_renders gauge\nsigncast_renders {}\n",
+        app.renders.admitted()
+    ));
+    ([(header::CONTENT_TYPE, "text/plain; version=0.0.4")], text).into_response()
 }
 
 /// `POST /v1/admin/reload` with `Authorization: Bearer KEY`.

@@ -133,6 +133,11 @@ impl RenderPool {
         })
     }
 
+    /// Renders running or waiting now.
+    pub fn admitted(&self) -> usize {
+        self.admitted.load(Ordering::Acquire)
+    }
+
     /// Queue `job`; its output arrives on the receiver. Dropping the receiver cancels the
     /// render at its next frame.
     pub fn submit(&self, ticket: Ticket, job: Job) -> mpsc::Receiver<Result<Piece, ApiError>> {
