@@ -957,8 +957,25 @@ impl Planner<'_> {
                 let mut parts = Vec::new();
                 // The last part that changes the configuration gives it (moved, not copied).
                 let mut cfg = None;
+                // Beside a target at a body location, a straight movement adds nothing to
+                // where the hand ends: the hand goes to the location, taking as long as the
+                // whole group (measured on `form` and `benefit`, whose `d` and `il` beside
+                // their targets are not added, and `form`'s slow `d` sets the pace).
+                let placed = ms.iter().any(|c| self.places(c));
+                let straight = |c: &Motion| matches!(c.kind, MotionKind::Directed(_));
+                let paced = placed && ms.iter().any(straight);
                 for c in ms {
-                    let (sub, items) = inner.plan_on_copy(c, st, t0);
+                    if placed && straight(c) {
+                        continue;
+                    }
+                    let (sub, items) = if paced && self.places(c) {
+                        let mut sub = st.clone();
+                        let (mut t, mut items) = (t0, Vec::new());
+                        inner.plan_timed(c, t1 - t0, &mut sub, &mut t, &mut items, &mut false);
+                        (sub, items)
+                    } else {
+                        inner.plan_on_copy(c, st, t0)
+                    };
                     if sub.cfg != st.cfg {
                         cfg = Some(sub.cfg);
                     }
@@ -1591,6 +1608,9 @@ impl Planner<'_> {
         // (measured on `carry`, `eid` and `carpenter`: the palms come together at x = 0; an
         // `_at` column still mirrors, as in `ballon` and `research`).
         let pair_middle = self.pair_middle(loc);
+        if self.shared_arm_site(loc) {
+            return None;
+        }
         let body = match loc {
             Location::BodyArm(b) if pair_middle => Some(BodyLocation {
                 side: None,
@@ -1625,6 +1645,25 @@ impl Planner<'_> {
             t.point.x = -t.point.x;
         }
         Some(t)
+    }
+
+    /// A site on an arm as the one location of both hands (not split): each hand would be
+    /// on the other's moving arm, and Animgen leaves such a target out, changing the posture
+    /// only (measured on `crow` and `bird`: both hands move the way their parallel movement
+    /// goes and never come to an elbow).
+    fn shared_arm_site(&self, loc: &Location) -> bool {
+        matches!(loc, Location::BodyArm(b)
+            if self.both
+                && b.location
+                    .is_some_and(|site| location::body_arm_site(site, None).is_some()))
+    }
+
+    /// Whether `m` is a target motion that puts the hand at a body location of its own.
+    fn places(&self, m: &Motion) -> bool {
+        matches!(&m.kind, MotionKind::Target {
+            location: Some(l @ Location::BodyArm(_)),
+            ..
+        } if !self.shared_arm_site(l))
     }
 
     /// The wrist position that puts the target's hand point on its point.

@@ -256,3 +256,78 @@ fn an_arm_site_of_the_dominant_hand_is_on_the_other_arm() {
         (palm - arm_site).length()
     );
 }
+
+/// A one-sign document of `manual`'s content, its clip, and the dominant wrist where the sign
+/// ends and the first time it comes within 5 mm of there.
+fn end_and_arrival(rig: &Rig, manual: &str) -> (Vec3, f32) {
+    let sigml = format!(
+        r#"<sigml><hamgestural_sign gloss="T"><sign_manual {manual}</sign_manual></hamgestural_sign></sigml>"#
+    );
+    let parsed = signcast_sigml::parse(sigml.as_bytes());
+    assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
+    let s = synthesize_with(&parsed.document, rig, &Options { fps: 25.0 });
+    assert!(s.failures.is_empty(), "{:?}", s.failures);
+    let span = &s.clip.signs[0];
+    let end = wrist_at(rig, &s.clip, span.end);
+    let mut t = span.start;
+    while t < span.end && (wrist_at(rig, &s.clip, t) - end).length() > 0.005 {
+        t += 0.01;
+    }
+    (end, t - span.start)
+}
+
+#[test]
+fn a_straight_movement_beside_a_target_at_a_body_location_adds_nothing_and_sets_the_pace() {
+    let rig = rig();
+    let start = r#">
+        <handconfig handshape="finger2" extfidir="uo" palmor="dl"/>
+        <location_bodyarm location="head" contact="close"/>"#;
+    let target = r#"<tgt_motion><changeposture/><handconfig extfidir="o" palmor="d"/>
+        <location_bodyarm location="chest" side="right_at"/></tgt_motion>"#;
+    let alone = end_and_arrival(&rig, &format!("{start}{target}"));
+    let beside = end_and_arrival(
+        &rig,
+        &format!(
+            r#"{start}<par_motion>{target}<directedmotion direction="d" slow="true"/></par_motion>"#
+        ),
+    );
+    // Where the hand ends: the target's place, not that place moved down once more.
+    assert!(
+        (beside.0 - alone.0).length() < 0.005,
+        "beside a movement the wrist ends at {}, alone at {}",
+        beside.0,
+        alone.0
+    );
+    // The slow movement is longer than the posture change: the hand takes that long to get
+    // there instead of arriving early and waiting.
+    assert!(
+        beside.1 > alone.1 + 0.1,
+        "arrives after {:.2} s beside a slow movement, {:.2} s alone",
+        beside.1,
+        alone.1
+    );
+}
+
+#[test]
+fn an_arm_site_as_the_location_of_both_hands_is_left_out() {
+    let rig = rig();
+    let sign = |location: &str| {
+        end_and_arrival(
+            &rig,
+            &format!(
+                r#"both_hands="true" lr_symm="true">
+                <handconfig handshape="cee12open" extfidir="ol" palmor="d"/>
+                <location_bodyarm location="shoulders" contact="armextended"/>
+                <tgt_motion><changeposture/><handconfig handshape="finger2345" extfidir="d"/>
+                {location}</tgt_motion>"#
+            ),
+        )
+        .0
+    };
+    let at_elbow = sign(r#"<location_bodyarm location="elbowinside"/>"#);
+    let posture_only = sign("");
+    assert!(
+        (at_elbow - posture_only).length() < 0.001,
+        "with the elbow as location the wrist ends at {at_elbow}, without at {posture_only}"
+    );
+}
