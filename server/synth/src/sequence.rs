@@ -216,7 +216,14 @@ fn plan_manual(
         Some(Location::BodyArm(b)) => {
             // Both hands at a central site go to either side of it.
             let mut b = b.clone();
-            let central = b.side.is_none();
+            // Between a central site and one beside the body is off the middle (measured:
+            // `everyday`'s shouldertop-to-beside-the-head puts each hand on its own side,
+            // `interpreter`'s chest-to-chest-right-at keeps them either side of the middle).
+            let central = b.side.is_none()
+                && !matches!(
+                    b.second_side,
+                    Some(Side::RightBeside) | Some(Side::LeftBeside)
+                );
             if both && b.side.is_none() {
                 b.side = Some(Side::RightAt);
                 if b.second_location.is_some() && b.second_side.is_none() {

@@ -331,3 +331,30 @@ fn an_arm_site_as_the_location_of_both_hands_is_left_out() {
         "with the elbow as location the wrist ends at {at_elbow}, without at {posture_only}"
     );
 }
+
+#[test]
+fn both_hands_between_a_central_site_and_one_beside_the_body_are_each_on_their_side() {
+    let rig = rig();
+    // How far apart the wrists are once the hands have reached the sign's location.
+    let apart = |location: &str| {
+        let sigml = format!(
+            r#"<sigml><hamgestural_sign gloss="T"><sign_manual both_hands="true" lr_symm="true">
+            <handconfig handshape="flat" extfidir="u" palmor="u"/>{location}
+            </sign_manual></hamgestural_sign></sigml>"#
+        );
+        let parsed = signcast_sigml::parse(sigml.as_bytes());
+        assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
+        let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
+        let pose = s.clip.sample(s.clip.signs[0].end);
+        let w = rig.sk.world(&pose.rotations);
+        (w.pos[rig.sk.arms[0].wrist] - w.pos[rig.sk.arms[1].wrist]).length()
+    };
+    let central = apart(r#"<location_bodyarm location="shouldertop" second_location="head"/>"#);
+    let beside = apart(
+        r#"<location_bodyarm location="shouldertop" second_location="head" second_side="right_beside"/>"#,
+    );
+    assert!(
+        beside > central + 0.05,
+        "wrists {beside:.3} m apart towards beside the head, {central:.3} m at the middle"
+    );
+}
