@@ -239,9 +239,11 @@ fn plan_manual(
                 let tn = if both {
                     body_point(&b, Hand::Nondominant, true)
                 } else {
-                    // A passive hand waits in front of the chest.
+                    // A passive hand waits in front of the chest, placed there by its
+                    // handshape's own point (measured on `needle` and `trade-equipment`: the
+                    // index tip of a pointing hand is where a flat hand's palm would be).
                     let mut t = body_point(&neutral, Hand::Nondominant, false);
-                    t.hand_point = HandPoint::Palm;
+                    t.hand_point = HandPoint::Default;
                     t
                 };
                 init[1] = pose_at(&pn, &tn, 1);

@@ -358,3 +358,33 @@ fn both_hands_between_a_central_site_and_one_beside_the_body_are_each_on_their_s
         "wrists {beside:.3} m apart towards beside the head, {central:.3} m at the middle"
     );
 }
+
+#[test]
+fn a_passive_hand_in_front_of_the_chest_is_placed_by_its_handshapes_own_point() {
+    let rig = rig();
+    // The passive hand's index tip (a pointing shape) and palm centre (a flat hand) where the
+    // dominant hand has reached the chest.
+    let placed = |shape: &str, site: &str| {
+        let sigml = format!(
+            r#"<sigml><hamgestural_sign gloss="T"><sign_manual>
+            <split_handconfig><handconfig handshape="finger2"/><handconfig handshape="{shape}"/>
+            </split_handconfig>
+            <split_handconfig><handconfig extfidir="l" palmor="l"/>
+            <handconfig extfidir="r" palmor="r"/></split_handconfig>
+            <location_bodyarm location="chest" contact="close"/>
+            </sign_manual></hamgestural_sign></sigml>"#
+        );
+        let parsed = signcast_sigml::parse(sigml.as_bytes());
+        assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
+        let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
+        let pose = s.clip.sample(s.clip.signs[0].end);
+        let w = rig.sk.world(&pose.rotations);
+        rig.sk.site_world(&w, site).unwrap()
+    };
+    let tip = placed("finger2", "H-L2-TIP");
+    let palm = placed("flat", "H-LP");
+    assert!(
+        (tip - palm).length() < 0.01,
+        "the pointing hand's index tip is at {tip}, the flat hand's palm at {palm}"
+    );
+}
