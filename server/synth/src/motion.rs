@@ -697,6 +697,11 @@ pub struct Rejoin {
     /// The sign's first constellation's sites (the first on the non-dominant hand); without
     /// them the hands meet side by side.
     pub sites: Option<(HandLocation, HandLocation)>,
+    /// The dominant hand's site of a first constellation that touches with no location of
+    /// its own: a later body location without a contact is touched with that site (measured
+    /// on `bhagat` and `add`: the fingertips, the index midjoint end on the body's site; a
+    /// constellation placed at a body location, as in `coolie` and `carry`, leaves it apart).
+    pub touch_site: Option<HandLocation>,
 }
 
 /// The state of a hand while its motions are planned.
@@ -1223,7 +1228,7 @@ impl Planner<'_> {
                     location
                         .as_ref()
                         .filter(|l| !self.passive || matches!(l, Location::Split { .. }))
-                        .and_then(|l| self.target_of(l))
+                        .and_then(|l| self.touch_target(l).or_else(|| self.target_of(l)))
                 }) {
                     Some(target) => {
                         let mut w = self.wrist_for(&target, rot, &fingers, &cfg);
@@ -1644,6 +1649,25 @@ impl Planner<'_> {
         } else if self.mirror && !matches!(loc, Location::Constellation(_)) {
             t.point.x = -t.point.x;
         }
+        Some(t)
+    }
+
+    /// The dominant hand's touch of a body location without a contact after a first
+    /// constellation that touches where it stands (see [`Rejoin::touch_site`]).
+    fn touch_target(&self, loc: &Location) -> Option<Target> {
+        let site = self.rejoin.as_ref()?.touch_site.as_ref()?;
+        let Location::BodyArm(b) = loc else {
+            return None;
+        };
+        if self.hand != Hand::Dominant || b.contact.is_some() {
+            return None;
+        }
+        let touch = Location::BodyArm(BodyLocation {
+            contact: Some(signcast_sigml::document::BodyContact::Touch),
+            ..b.clone()
+        });
+        let mut t = self.target_of(&touch)?;
+        t.hand_point = HandPoint::Sites(location::hand_sites(site));
         Some(t)
     }
 

@@ -438,6 +438,11 @@ fn plan_manual(
         _ if !nd_active => None,
         Some(Location::Constellation(c)) => Some(motion::Rejoin {
             sites: c.sites.clone(),
+            touch_site: c
+                .sites
+                .as_ref()
+                .filter(|_| c.location.is_none() && c.contact == Some(HandContact::Touch))
+                .map(|(_, d)| d.clone()),
         }),
         // Each hand's location is a site of the other hand: the dominant hand's is on the
         // non-dominant one (measured on `appointment` and `vote`).
@@ -446,9 +451,13 @@ fn plan_manual(
             nondominant: SimpleLocation::Hand(n),
         }) => Some(motion::Rejoin {
             sites: Some((d.clone(), n.clone())),
+            touch_site: None,
         }),
         Some(Location::BodyArm(_)) | None | Some(Location::Named(_)) if both => {
-            Some(motion::Rejoin { sites: None })
+            Some(motion::Rejoin {
+                sites: None,
+                touch_site: None,
+            })
         }
         _ => None,
     };

@@ -388,3 +388,31 @@ fn a_passive_hand_in_front_of_the_chest_is_placed_by_its_handshapes_own_point() 
         "the pointing hand's index tip is at {tip}, the flat hand's palm at {palm}"
     );
 }
+
+#[test]
+fn a_first_constellation_touching_where_it_stands_makes_a_later_body_location_a_touch() {
+    let rig = rig();
+    let sigml = br#"<sigml><hamgestural_sign gloss="T"><sign_manual>
+        <handconfig handshape="finger2" extfidir="u" palmor="l"/>
+        <handconstellation contact="touch">
+          <location_hand location="tip" digits="2"/>
+          <location_hand location="tip" digits="2"/>
+        </handconstellation>
+        <tgt_motion><changeposture/><handconfig extfidir="l" palmor="d"/>
+          <location_bodyarm location="chest"/></tgt_motion>
+      </sign_manual></hamgestural_sign></sigml>"#;
+    let parsed = signcast_sigml::parse(sigml);
+    assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
+    let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
+    assert!(s.failures.is_empty(), "{:?}", s.failures);
+    let pose = s.clip.sample(s.clip.signs[0].end);
+    let w = rig.sk.world(&pose.rotations);
+    let tip = rig.sk.site_world(&w, "H-R2-TIP").unwrap();
+    let chest = rig.sk.site_world(&w, "T-CC").unwrap();
+    // The constellation's own site, the index tip, ends on the chest, not in front of it.
+    assert!(
+        (tip - chest).length() < 0.02,
+        "index tip {tip} is {:.3} m from the chest's site {chest}",
+        (tip - chest).length()
+    );
+}
