@@ -191,7 +191,12 @@ fn plan_manual(
     match &m.location {
         None | Some(Location::Named(_)) => {
             if !nd_active {
-                let t = body_point(&neutral, Hand::Dominant, false);
+                // A lone hand in front of the chest is placed there by its handshape's own
+                // point, as a passive hand is below (measured on `himself`, `c-x`, `few`,
+                // `twelveclock`; two hands in neutral space keep their palms there: `join`,
+                // `cobbler`).
+                let mut t = body_point(&neutral, Hand::Dominant, false);
+                t.hand_point = HandPoint::Default;
                 home = Some(t.point);
                 init[0] = pose_at(&pd, &t, 0);
             } else {

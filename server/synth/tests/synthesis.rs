@@ -365,21 +365,14 @@ fn a_passive_hand_in_front_of_the_chest_is_placed_by_its_handshapes_own_point() 
     // The passive hand's index tip (a pointing shape) and palm centre (a flat hand) where the
     // dominant hand has reached the chest.
     let placed = |shape: &str, site: &str| {
-        let sigml = format!(
-            r#"<sigml><hamgestural_sign gloss="T"><sign_manual>
-            <split_handconfig><handconfig handshape="finger2"/><handconfig handshape="{shape}"/>
+        let manual = format!(
+            r#"<split_handconfig><handconfig handshape="finger2"/><handconfig handshape="{shape}"/>
             </split_handconfig>
             <split_handconfig><handconfig extfidir="l" palmor="l"/>
             <handconfig extfidir="r" palmor="r"/></split_handconfig>
-            <location_bodyarm location="chest" contact="close"/>
-            </sign_manual></hamgestural_sign></sigml>"#
+            <location_bodyarm location="chest" contact="close"/>"#
         );
-        let parsed = signcast_sigml::parse(sigml.as_bytes());
-        assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
-        let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
-        let pose = s.clip.sample(s.clip.signs[0].end);
-        let w = rig.sk.world(&pose.rotations);
-        rig.sk.site_world(&w, site).unwrap()
+        site_at_end(&rig, &manual, site)
     };
     let tip = placed("finger2", "H-L2-TIP");
     let palm = placed("flat", "H-LP");
@@ -414,5 +407,35 @@ fn a_first_constellation_touching_where_it_stands_makes_a_later_body_location_a_
         (tip - chest).length() < 0.02,
         "index tip {tip} is {:.3} m from the chest's site {chest}",
         (tip - chest).length()
+    );
+}
+
+/// Where a site of the avatar is at the end of a one-sign document of `manual`'s content.
+fn site_at_end(rig: &Rig, manual: &str, site: &str) -> Vec3 {
+    let sigml = format!(
+        r#"<sigml><hamgestural_sign gloss="T"><sign_manual>{manual}</sign_manual></hamgestural_sign></sigml>"#
+    );
+    let parsed = signcast_sigml::parse(sigml.as_bytes());
+    assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
+    let s = synthesize_with(&parsed.document, rig, &Options { fps: 25.0 });
+    let pose = s.clip.sample(s.clip.signs[0].end);
+    let w = rig.sk.world(&pose.rotations);
+    rig.sk.site_world(&w, site).unwrap()
+}
+
+#[test]
+fn a_lone_hand_without_a_location_is_placed_by_its_handshapes_own_point() {
+    let rig = rig();
+    // The dominant hand's index tip (a pointing shape) and palm centre (a flat hand) once it
+    // has reached the sign's start in neutral space.
+    let placed = |shape: &str, site: &str| {
+        let manual = format!(r#"<handconfig handshape="{shape}" extfidir="o" palmor="d"/>"#);
+        site_at_end(&rig, &manual, site)
+    };
+    let tip = placed("finger2", "H-R2-TIP");
+    let palm = placed("flat", "H-RP");
+    assert!(
+        (tip - palm).length() < 0.01,
+        "the pointing hand's index tip is at {tip}, the flat hand's palm at {palm}"
     );
 }
