@@ -145,6 +145,16 @@ fn layer(contact: Option<BodyContact>) -> f32 {
     }
 }
 
+/// A site on the middle line of the face (not one of a pair, as the cheeks or ears are).
+pub fn is_mid_face(site: BodySite) -> bool {
+    use BodySite::*;
+    is_face(site)
+        && !matches!(
+            site,
+            Eyebrows | Eyes | Uppereyelid | Lowereyelid | Ear | Earlobe | Cheek
+        )
+}
+
 fn is_face(site: BodySite) -> bool {
     use BodySite::*;
     matches!(

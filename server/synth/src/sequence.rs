@@ -261,7 +261,11 @@ fn plan_manual(
                         | Some(BodySite::Stomach)
                         | Some(BodySite::Belowstomach)
                 );
-            if both && central && (t.hand_point == HandPoint::Palm || torso_touch) {
+            // Both hands at the middle of the face without touching it stand either side of it
+            // as below (measured on `Rain`: close to the chin, their thumb tips 9 cm apart).
+            let mid_face = b.location.is_some_and(location::is_mid_face)
+                && b.contact != Some(BodyContact::Touch);
+            if both && central && (t.hand_point == HandPoint::Palm || torso_touch || mid_face) {
                 // In front of the body the two hands stand either side of the middle with a
                 // gap between their nearest points that widens with the distance from the body
                 // (on the body: almost meeting, measured on `uniform`).

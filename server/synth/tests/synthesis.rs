@@ -366,7 +366,7 @@ fn a_passive_hand_in_front_of_the_chest_is_placed_by_its_handshapes_own_point() 
     // dominant hand has reached the chest.
     let placed = |shape: &str, site: &str| {
         let manual = format!(
-            r#"<split_handconfig><handconfig handshape="finger2"/><handconfig handshape="{shape}"/>
+            r#"><split_handconfig><handconfig handshape="finger2"/><handconfig handshape="{shape}"/>
             </split_handconfig>
             <split_handconfig><handconfig extfidir="l" palmor="l"/>
             <handconfig extfidir="r" palmor="r"/></split_handconfig>
@@ -410,10 +410,11 @@ fn a_first_constellation_touching_where_it_stands_makes_a_later_body_location_a_
     );
 }
 
-/// Where a site of the avatar is at the end of a one-sign document of `manual`'s content.
+/// Where a site of the avatar is at the end of a one-sign document of `manual`'s content (its
+/// attributes, `>`, its elements, as for [`end_and_arrival`]).
 fn site_at_end(rig: &Rig, manual: &str, site: &str) -> Vec3 {
     let sigml = format!(
-        r#"<sigml><hamgestural_sign gloss="T"><sign_manual>{manual}</sign_manual></hamgestural_sign></sigml>"#
+        r#"<sigml><hamgestural_sign gloss="T"><sign_manual {manual}</sign_manual></hamgestural_sign></sigml>"#
     );
     let parsed = signcast_sigml::parse(sigml.as_bytes());
     assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
@@ -429,7 +430,7 @@ fn a_lone_hand_without_a_location_is_placed_by_its_handshapes_own_point() {
     // The dominant hand's index tip (a pointing shape) and palm centre (a flat hand) once it
     // has reached the sign's start in neutral space.
     let placed = |shape: &str, site: &str| {
-        let manual = format!(r#"<handconfig handshape="{shape}" extfidir="o" palmor="d"/>"#);
+        let manual = format!(r#"><handconfig handshape="{shape}" extfidir="o" palmor="d"/>"#);
         site_at_end(&rig, &manual, site)
     };
     let tip = placed("finger2", "H-R2-TIP");
@@ -437,5 +438,25 @@ fn a_lone_hand_without_a_location_is_placed_by_its_handshapes_own_point() {
     assert!(
         (tip - palm).length() < 0.01,
         "the pointing hand's index tip is at {tip}, the flat hand's palm at {palm}"
+    );
+}
+
+#[test]
+fn both_hands_close_to_the_middle_of_the_face_stand_either_side_of_it() {
+    let rig = rig();
+    // How far apart the palms are once both hands have reached the location.
+    let apart = |location: &str| {
+        let manual = format!(
+            r#"both_hands="true" lr_symm="true">
+            <handconfig handshape="finger2345" extfidir="o" palmor="d"/>
+            <location_bodyarm location="{location}" contact="close"/>"#
+        );
+        (site_at_end(&rig, &manual, "H-RP") - site_at_end(&rig, &manual, "H-LP")).length()
+    };
+    let chin = apart("chin");
+    let chest = apart("chest");
+    assert!(
+        (chin - chest).abs() < 0.01,
+        "the palms are {chin:.3} m apart at the chin, {chest:.3} m at the chest"
     );
 }
