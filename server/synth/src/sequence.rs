@@ -426,6 +426,17 @@ fn plan_manual(
                         pose.wrist.x = p.beside_middle_x(centre.x, gap * 0.5, rot[h], &fingers[h]);
                         init[h] = pose;
                     }
+                    if !both && c.location.is_none() {
+                        // In neutral space a passive hand stands in the middle, the dominant
+                        // one beside it (measured on `sewingmachine` and `below`: the passive
+                        // palm at the middle, the pair moved over together; at a location,
+                        // as in `tuesday`, moving the pair would take the dominant hand away).
+                        let local = pn.hand_point_local(&pair_point(&cfg[1]), &fingers[1], &cfg[1]);
+                        let dx = centre.x - (init[1].wrist + rot[1] * local).x;
+                        for pose in &mut init {
+                            pose.wrist.x += dx;
+                        }
+                    }
                 }
             }
         }

@@ -460,3 +460,18 @@ fn both_hands_close_to_the_middle_of_the_face_stand_either_side_of_it() {
         "the palms are {chin:.3} m apart at the chin, {chest:.3} m at the chest"
     );
 }
+
+#[test]
+fn a_passive_hand_in_a_bare_constellation_without_a_location_stands_in_the_middle() {
+    let rig = rig();
+    let manual = r#"><split_handconfig><handconfig handshape="fist"/>
+        <handconfig handshape="flat"/></split_handconfig>
+        <handconfig extfidir="o" palmor="d"/>
+        <handconstellation contact="close"/>"#;
+    let palm = site_at_end(&rig, manual, "H-LP");
+    let other = site_at_end(&rig, manual, "H-RP");
+    // The tiny avatar's middle is x = 0; the dominant hand is beside the passive one, on its
+    // own side.
+    assert!(palm.x.abs() < 0.005, "the passive palm is at {palm}");
+    assert!(other.x < -0.05, "the dominant palm is at {other}");
+}
