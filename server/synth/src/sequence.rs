@@ -331,6 +331,24 @@ fn plan_manual(
                     0,
                 );
             }
+            // Both hands articulating: the pair stands centred on the neutral place, half way
+            // between the other hand's site the dominant hand goes to and the dominant hand's
+            // site the other goes to (measured on `carpenter` and `ballon`: that midpoint is
+            // within 1 cm of the neutral place, the other hand's palm 13 cm off it).
+            if both
+                && let (SimpleLocation::Hand(hl), SimpleLocation::Hand(nl)) =
+                    (dominant, nondominant)
+            {
+                let on_nd = location::hand_sites(hl);
+                let on_d = location::hand_sites(nl);
+                let mid = (motion::hand_point_world(&rig.sk, Hand::Nondominant, &init[1], &on_nd)
+                    + motion::hand_point_world(&rig.sk, Hand::Dominant, &init[0], &on_d))
+                    * 0.5;
+                let shift = body_point(&neutral, Hand::Nondominant, true).point - mid;
+                for pose in &mut init {
+                    pose.wrist += shift;
+                }
+            }
         }
         Some(Location::Hand(hl)) => {
             // The passive hand in front of the chest, the active hand on its site.

@@ -475,3 +475,42 @@ fn a_passive_hand_in_a_bare_constellation_without_a_location_stands_in_the_middl
     assert!(palm.x.abs() < 0.005, "the passive palm is at {palm}");
     assert!(other.x < -0.05, "the dominant palm is at {other}");
 }
+
+#[test]
+fn both_hands_at_each_others_sites_are_centred_on_the_neutral_place() {
+    let rig = rig();
+    // The two palms once the hands have reached the sign's location.
+    let palms = |attrs: &str| {
+        let sigml = format!(
+            r#"<sigml><hamgestural_sign gloss="T"><sign_manual {attrs}>
+            <split_handconfig>
+              <handconfig handshape="flat" extfidir="o" palmor="l"/>
+              <handconfig handshape="flat" extfidir="o" palmor="r"/>
+            </split_handconfig>
+            <split_location>
+              <location_hand location="palm"/>
+              <location_hand location="palm"/>
+            </split_location>
+            </sign_manual></hamgestural_sign></sigml>"#
+        );
+        let parsed = signcast_sigml::parse(sigml.as_bytes());
+        assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
+        let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
+        assert!(s.failures.is_empty(), "{:?}", s.failures);
+        let pose = s.clip.sample(s.clip.signs[0].end);
+        let w = rig.sk.world(&pose.rotations);
+        (
+            rig.sk.site_world(&w, "H-RP").unwrap(),
+            rig.sk.site_world(&w, "H-LP").unwrap(),
+        )
+    };
+    // A passive other hand has its palm on the neutral place.
+    let (_, neutral) = palms("");
+    let (right, left) = palms(r#"both_hands="true""#);
+    let mid = (right + left) * 0.5;
+    assert!(
+        (mid - neutral).length() < 0.01 && (right - left).length() > 0.1,
+        "palms at {right} and {left}: their middle is {:.3} m from the neutral place {neutral}",
+        (mid - neutral).length()
+    );
+}
