@@ -1172,7 +1172,17 @@ impl Planner<'_> {
                 };
                 // The other hand of a two-handed constellation puts its own site (the first
                 // of the pair) at the constellation's location, or, without one, back where
-                // the sign began (measured on `boat`: the hands come back down to meet).
+                // the sign began (measured on `boat`: the hands come back down to meet), moved
+                // up or down, in or out as the pair is by the target's own movement: the mean
+                // of the two hands' movements, nothing where one mirrors the other's (measured
+                // on `difficult`: the hands meet one move below where they began; `best`'s
+                // hands, one moving out and one in, meet at the depth they began).
+                let moved = inner_end.wrist - start.wrist;
+                let pair_moved = Vec3::new(
+                    0.0,
+                    if self.mirror_ud { 0.0 } else { moved.y },
+                    if self.mirror_oi { 0.0 } else { moved.z },
+                );
                 let meet = meet.or_else(|| match location {
                     Some(Location::Constellation(c))
                         if self.hand == Hand::Nondominant
@@ -1185,7 +1195,7 @@ impl Planner<'_> {
                             .map(|b| {
                                 location::constellation_point(self.sk, self.rest, self.space, b)
                             })
-                            .or(home)?;
+                            .or(home.map(|h| h + pair_moved))?;
                         let gap = if c.contact == Some(signcast_sigml::document::HandContact::Close)
                         {
                             0.02
@@ -1207,7 +1217,6 @@ impl Planner<'_> {
                 // side and meeting in the middle, as for a sign's first constellation. The
                 // target's own movement still takes the pair up or down, in or out (measured on
                 // `carry`: the touching palms end one move below the shoulders).
-                let moved = inner_end.wrist - start.wrist;
                 let side_by_side = rejoin
                     .filter(|r| r.sites.is_none())
                     .and(home)

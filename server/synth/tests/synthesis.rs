@@ -514,3 +514,43 @@ fn both_hands_at_each_others_sites_are_centred_on_the_neutral_place() {
         (mid - neutral).length()
     );
 }
+
+#[test]
+fn hands_meeting_at_their_sites_are_moved_by_the_targets_own_movement() {
+    let rig = rig();
+    // Where the other hand's wrist ends when the hands come together at their palms with
+    // `inner` as the target's own motion.
+    let nd_end = |symm: &str, inner: &str| {
+        let sigml = format!(
+            r#"<sigml><hamgestural_sign gloss="T"><sign_manual both_hands="true" {symm}>
+            <handconfig handshape="flat" extfidir="o" palmor="l"/>
+            <location_bodyarm location="chest"/>
+            <tgt_motion>{inner}<handconstellation contact="close">
+              <location_hand location="palm"/><location_hand location="palm"/>
+            </handconstellation></tgt_motion>
+            </sign_manual></hamgestural_sign></sigml>"#
+        );
+        let parsed = signcast_sigml::parse(sigml.as_bytes());
+        assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
+        let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
+        assert!(s.failures.is_empty(), "{:?}", s.failures);
+        let pose = s.clip.sample(s.clip.signs[0].end);
+        rig.sk.world(&pose.rotations).pos[rig.sk.arms[1].wrist]
+    };
+    let lr = r#"lr_symm="true""#;
+    let down = nd_end(lr, r#"<directedmotion direction="d"/>"#);
+    let still = nd_end(lr, r#"<nomotion/>"#);
+    // One straight move of the tiny arm is 17 cm.
+    assert!(
+        still.y - down.y > 0.12,
+        "the hands meet with the other wrist at {down} moving down, at {still} without moving"
+    );
+    // One hand moving out and the other in leave the pair where it was.
+    let oi = r#"lr_symm="true" oi_symm="true""#;
+    let out_in = nd_end(oi, r#"<directedmotion direction="o"/>"#);
+    let still = nd_end(oi, r#"<nomotion/>"#);
+    assert!(
+        (out_in.z - still.z).abs() < 0.01,
+        "the other wrist ends at {out_in} moving in, at {still} without moving"
+    );
+}
