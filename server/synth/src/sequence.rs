@@ -401,10 +401,9 @@ fn plan_manual(
                     // `quarterpast`, `late`, `wall-clock`; where both are alike, as in `parts`
                     // or `changeback`, or the dominant hand is flat, as in `axe`, the site
                     // stays there; without a location, `tear` and `writesend` keep the site).
-                    let n_point = if c.location.is_some()
-                        && ends_on_palm(&cfg[1])
-                        && !ends_on_palm(&cfg[0])
-                    {
+                    let on_palm =
+                        c.location.is_some() && ends_on_palm(&cfg[1]) && !ends_on_palm(&cfg[0]);
+                    let n_point = if on_palm {
                         HandPoint::Palm
                     } else {
                         HandPoint::Sites(nsite.clone())
@@ -416,8 +415,27 @@ fn plan_manual(
                         rot: rot[1],
                         fingers: fingers[1].clone(),
                     };
-                    let p = motion::hand_point_world(&rig.sk, Hand::Nondominant, &init[1], &nsite)
-                        + Vec3::new(-gap, 0.0, 0.0);
+                    // Close to the palm, back or an edge of the other hand is a hand's distance
+                    // off it the way it faces, as for a split location, the pair centred on the
+                    // location (measured: `continue`, `trophy`, `visit` 9 to 10 cm; `enjoy`,
+                    // `criticize`, `tailor`). Not for finger or wrist sites (`communicate`,
+                    // `lotus` go wrong), nor a palm put on the location (`write`, `note-book`).
+                    use signcast_sigml::document::HandSite as S;
+                    let whole_side = matches!(
+                        a.location,
+                        Some(S::Palm | S::Handback | S::Thumbside | S::Pinkyside)
+                    );
+                    let facing = (c.contact == Some(HandContact::Close) && whole_side && !on_palm)
+                        .then(|| site_facing(a, &init[1], rig.sk.arms[1].palm_local))
+                        .flatten();
+                    if let Some(f) = facing {
+                        init[1].wrist -= f * 0.05 + Vec3::new(gap * 0.5, 0.0, 0.0);
+                    }
+                    let at = motion::hand_point_world(&rig.sk, Hand::Nondominant, &init[1], &nsite);
+                    let p = match facing {
+                        Some(f) => at + f * 0.1,
+                        None => at + Vec3::new(-gap, 0.0, 0.0),
+                    };
                     init[0] = pose_at(
                         &pd,
                         &Target {

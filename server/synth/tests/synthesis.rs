@@ -554,3 +554,18 @@ fn hands_meeting_at_their_sites_are_moved_by_the_targets_own_movement() {
         "the other wrist ends at {out_in} moving in, at {still} without moving"
     );
 }
+
+#[test]
+fn a_hand_close_to_the_other_palm_is_a_hands_distance_off_it_the_way_it_faces() {
+    let rig = rig();
+    let manual = r#"><split_handconfig><handconfig handshape="flat" extfidir="o" palmor="d"/>
+        <handconfig handshape="flat" extfidir="o" palmor="u"/></split_handconfig>
+        <handconstellation contact="close"><location_hand location="palm"/>
+        <location_hand location="palm"/></handconstellation>"#;
+    let off = site_at_end(&rig, manual, "H-RP") - site_at_end(&rig, manual, "H-LP");
+    // The other palm faces up: the dominant palm is 10 cm above it, not beside it.
+    assert!(
+        (off - Vec3::new(0.0, 0.1, 0.0)).length() < 0.01,
+        "the dominant palm is {off} off the other palm"
+    );
+}
