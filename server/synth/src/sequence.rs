@@ -428,12 +428,18 @@ fn plan_manual(
                     let facing = (c.contact == Some(HandContact::Close) && whole_side && !on_palm)
                         .then(|| site_facing(a, &init[1], rig.sk.arms[1].palm_local))
                         .flatten();
+                    // An edge further off (`tear`, `tailor`, `certificate`: 15 to 16.5 cm).
+                    let off = if matches!(a.location, Some(S::Thumbside | S::Pinkyside)) {
+                        0.155
+                    } else {
+                        0.1
+                    };
                     if let Some(f) = facing {
-                        init[1].wrist -= f * 0.05 + Vec3::new(gap * 0.5, 0.0, 0.0);
+                        init[1].wrist -= f * (off * 0.5) + Vec3::new(gap * 0.5, 0.0, 0.0);
                     }
                     let at = motion::hand_point_world(&rig.sk, Hand::Nondominant, &init[1], &nsite);
                     let p = match facing {
-                        Some(f) => at + f * 0.1,
+                        Some(f) => at + f * off,
                         None => at + Vec3::new(-gap, 0.0, 0.0),
                     };
                     init[0] = pose_at(

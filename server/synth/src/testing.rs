@@ -101,6 +101,9 @@ pub fn tiny_asd() -> Asd {
         arm_sites.push((format!("A-{c}LO"), lra, Vec3::new(sx * 0.03, 0.0, 0.14)));
         arm_sites.push((format!("H-{c}P"), wri, Vec3::new(0.05, -0.02, 0.0)));
         arm_sites.push((format!("H-{c}D"), wri, Vec3::new(0.05, 0.02, 0.0)));
+        // The thumb and little-finger edges of the hand.
+        arm_sites.push((format!("H-{c}R"), wri, Vec3::new(0.05, 0.0, -sx * 0.04)));
+        arm_sites.push((format!("H-{c}U"), wri, Vec3::new(0.05, 0.0, sx * 0.04)));
         arm_sites.push((format!("H-{c}2-TIP"), if3, Vec3::new(0.02, 0.0, 0.0)));
         arm_sites.push((format!("H-{c}1-TIP"), th2, Vec3::new(0.03, 0.0, 0.0)));
     }

@@ -568,4 +568,14 @@ fn a_hand_close_to_the_other_palm_is_a_hands_distance_off_it_the_way_it_faces() 
         (off - Vec3::new(0.0, 0.1, 0.0)).length() < 0.01,
         "the dominant palm is {off} off the other palm"
     );
+    // Close to an edge of the other hand is further off (15.5 cm).
+    let manual = r#"><split_handconfig><handconfig handshape="flat" extfidir="o" palmor="d"/>
+        <handconfig handshape="flat" extfidir="o" palmor="d"/></split_handconfig>
+        <handconstellation contact="close"><location_hand location="thumbside"/>
+        <location_hand location="pinkyside"/></handconstellation>"#;
+    let edges = (site_at_end(&rig, manual, "H-RU") - site_at_end(&rig, manual, "H-LR")).length();
+    assert!(
+        (edges - 0.155).abs() < 0.01,
+        "the edges are {edges:.3} m apart"
+    );
 }
