@@ -1383,11 +1383,23 @@ impl Planner<'_> {
                 None => 1.0,
             };
             // `ellipse_direction` gives the plane of the zigzag: the hand swings along that
-            // direction (in the plane facing the signer), square to the motion.
+            // direction (in the plane facing the signer), square to the motion. Without it the
+            // swing is level, across the motion, first towards the left and in whichever way
+            // the motion goes (measured on Animgen's output: `library`, `write`, `urdu` moving
+            // sideways swing in first; `actor` moving in and `their` moving out swing to the
+            // left first, `chase` and `hockey` on the diagonal across theirs).
             let across = match d.ellipse_direction {
                 Some(e) => self.dir(ellipse_code(e)),
                 None if along.y.abs() > 0.7 => Vec3::X,
-                None => Vec3::Y,
+                None => {
+                    let level = Vec3::Y.cross(along);
+                    let first = self.dir("il");
+                    if level.dot(first) < 0.0 {
+                        -level
+                    } else {
+                        level
+                    }
+                }
             };
             let side = perpendicular(along, across);
             return Path::Zigzag {

@@ -418,10 +418,11 @@ fn a_halting_motion_stops_abruptly() {
 #[test]
 fn a_zigzag_swings_in_its_plane_and_a_zigzag_circle_across_its_own() {
     let rig = rig();
-    // Out, zigzag: up and down by default, side to side in the horizontal plane.
+    // Out, zigzag: side to side by default (level, as Animgen's), up and down in the
+    // vertical plane.
     for (attrs, along, across) in [
-        ("", Vec3::Y, Vec3::X),
-        (r#"ellipse_direction="h""#, Vec3::X, Vec3::Y),
+        ("", Vec3::X, Vec3::Y),
+        (r#"ellipse_direction="v""#, Vec3::Y, Vec3::X),
     ] {
         let plan = Plan::new(
             &rig,

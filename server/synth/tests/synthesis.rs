@@ -579,3 +579,48 @@ fn a_hand_close_to_the_other_palm_is_a_hands_distance_off_it_the_way_it_faces() 
         "the edges are {edges:.3} m apart"
     );
 }
+
+#[test]
+fn a_zigzag_moving_sideways_swings_level_in_first() {
+    let rig = rig();
+    let sigml = br#"<sigml><hamgestural_sign gloss="T"><sign_manual>
+        <handconfig handshape="flat" extfidir="o" palmor="d"/>
+        <location_bodyarm location="chest"/>
+        <directedmotion direction="r" zigzag_style="wavy"/>
+      </sign_manual></hamgestural_sign></sigml>"#;
+    let parsed = signcast_sigml::parse(sigml);
+    assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
+    let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
+    assert!(s.failures.is_empty(), "{:?}", s.failures);
+    let span = &s.clip.signs[0];
+    let end = wrist_at(&rig, &s.clip, span.end);
+    // The movement itself: back from the end while the wrist was further left (the way into
+    // the location came from the right).
+    let mut moving = vec![end];
+    let mut t = span.end - 0.01;
+    while t > span.start {
+        let p = wrist_at(&rig, &s.clip, t);
+        if p.x < moving[moving.len() - 1].x - 1e-4 {
+            break;
+        }
+        moving.push(p);
+        t -= 0.01;
+    }
+    moving.reverse();
+    let (lo_y, hi_y) = moving
+        .iter()
+        .fold((f32::MAX, f32::MIN), |(a, b), p| (a.min(p.y), b.max(p.y)));
+    let deepest = moving.iter().map(|p| p.z).fold(f32::MAX, f32::min);
+    let first = moving.iter().find(|p| (p.z - end.z).abs() > 0.01).unwrap();
+    assert!(
+        (end.x - moving[0].x).abs() > 0.15
+            && hi_y - lo_y < 0.01
+            && end.z - deepest > 0.02
+            && first.z < end.z,
+        "moving right {:.3} m the wrist rises and falls {:.3} m, swings {:.3} m in, first to \
+         {first}",
+        (end.x - moving[0].x).abs(),
+        hi_y - lo_y,
+        end.z - deepest
+    );
+}
