@@ -1387,10 +1387,12 @@ impl Planner<'_> {
             // swing is level, across the motion, first towards the left and in whichever way
             // the motion goes (measured on Animgen's output: `library`, `write`, `urdu` moving
             // sideways swing in first; `actor` moving in and `their` moving out swing to the
-            // left first, `chase` and `hockey` on the diagonal across theirs).
+            // left first, `chase` and `hockey` on the diagonal across theirs). Moving up or down
+            // the hands swing sideways, mirrored in a left/right symmetric sign (measured on
+            // `advise`, `bath`, `climb`, `climbdown`: the other hand swings the other way).
             let across = match d.ellipse_direction {
                 Some(e) => self.dir(ellipse_code(e)),
-                None if along.y.abs() > 0.7 => Vec3::X,
+                None if along.y.abs() > 0.7 => self.dir("l"),
                 None => {
                     let level = Vec3::Y.cross(along);
                     let first = self.dir("il");

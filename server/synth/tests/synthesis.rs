@@ -624,3 +624,40 @@ fn a_zigzag_moving_sideways_swings_level_in_first() {
         end.z - deepest
     );
 }
+
+#[test]
+fn a_vertical_zigzag_of_both_hands_swings_mirrored() {
+    let rig = rig();
+    let sigml = br#"<sigml><hamgestural_sign gloss="T">
+      <sign_manual both_hands="true" lr_symm="true">
+        <handconfig handshape="flat" extfidir="o" palmor="l"/>
+        <location_bodyarm location="chest"/>
+        <directedmotion direction="d" zigzag_style="wavy"/>
+      </sign_manual></hamgestural_sign></sigml>"#;
+    let parsed = signcast_sigml::parse(sigml);
+    assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
+    let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
+    assert!(s.failures.is_empty(), "{:?}", s.failures);
+    let span = &s.clip.signs[0];
+    let wrists = |t: f32| {
+        let w = rig.sk.world(&s.clip.sample(t).rotations);
+        (w.pos[rig.sk.arms[0].wrist], w.pos[rig.sk.arms[1].wrist])
+    };
+    // Each hand's sideways swing away from where it ends; its largest while moving down.
+    let (end_d, end_n) = wrists(span.end);
+    let mut t = span.end;
+    let mut swing = (0.0_f32, 0.0_f32);
+    while t > span.start && wrists(t).0.y < end_d.y + 0.15 {
+        let (d, n) = wrists(t);
+        if (d.x - end_d.x).abs() > swing.0.abs() {
+            swing = (d.x - end_d.x, n.x - end_n.x);
+        }
+        t -= 0.01;
+    }
+    assert!(
+        swing.0.abs() > 0.01 && (swing.0 + swing.1).abs() < 0.002,
+        "the dominant wrist swings {:.3} m sideways, the other {:.3} m",
+        swing.0,
+        swing.1
+    );
+}
