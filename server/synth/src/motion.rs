@@ -1404,8 +1404,11 @@ impl Planner<'_> {
                 }
             };
             let side = perpendicular(along, across);
+            // Animgen's swings measure 1.7 to 2 times `zigzag_ratio` × half the length (`axe`,
+            // `chase`, `library`, `advise`); 1.5 times is best for the corpus, as inside a
+            // target (`art`, `badminton`, `officer`) ours are out of phase with Animgen's.
             return Path::Zigzag {
-                amp: side * (self.geometry.zigzag_ratio * len * 0.5 * k),
+                amp: side * (self.geometry.zigzag_ratio * len * 0.75 * k),
                 cycles: 3.0,
                 wavy: style == ZigzagStyle::Wavy,
                 // `zigzag_incrdecr`, or the converter's `incrdecr` (read into the same field).

@@ -661,3 +661,40 @@ fn a_vertical_zigzag_of_both_hands_swings_mirrored() {
         swing.1
     );
 }
+
+#[test]
+fn a_zigzag_swings_half_as_wide_as_its_length() {
+    let rig = rig();
+    let sigml = br#"<sigml><hamgestural_sign gloss="T"><sign_manual>
+        <handconfig handshape="flat" extfidir="o" palmor="l"/>
+        <location_bodyarm location="chest"/>
+        <directedmotion direction="d" zigzag_style="wavy"/>
+      </sign_manual></hamgestural_sign></sigml>"#;
+    let parsed = signcast_sigml::parse(sigml);
+    assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
+    let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
+    assert!(s.failures.is_empty(), "{:?}", s.failures);
+    let span = &s.clip.signs[0];
+    // The movement down: back from the end while the wrist was higher (the way into the
+    // location came up from below).
+    let mut moving = vec![wrist_at(&rig, &s.clip, span.end)];
+    let mut t = span.end - 0.01;
+    while t > span.start {
+        let p = wrist_at(&rig, &s.clip, t);
+        if p.y < moving[moving.len() - 1].y - 1e-4 {
+            break;
+        }
+        moving.push(p);
+        t -= 0.01;
+    }
+    let extent = |f: fn(&Vec3) -> f32| {
+        let v: Vec<f32> = moving.iter().map(f).collect();
+        v.iter().copied().fold(f32::MIN, f32::max) - v.iter().copied().fold(f32::MAX, f32::min)
+    };
+    let (len, swing) = (extent(|p| p.y), extent(|p| p.x));
+    // 1.5 × `zigzag_ratio` (a third) of half the length each way.
+    assert!(
+        (swing / len - 0.495).abs() < 0.03,
+        "moving {len:.3} m down the wrist swings {swing:.3} m sideways"
+    );
+}
