@@ -667,9 +667,31 @@ fn plan_manual(
                     items[h].extend(part);
                 }
             } else {
-                if matches!(items[h].last(), Some(Item::Reversed { .. })) {
-                    // After a backwards motion the hand is where that motion began.
-                    state.pose = motion::end_pose(&items[h], &target_kept);
+                // After backwards motions a motion in phase begins where the hand would be
+                // in phase, the end of the motions before it: the backwards motion ends early
+                // for a quick move there (measured on `climbdown`: the other hand comes down
+                // to the dominant hand's height before the posture change).
+                let after_reversed = matches!(items[h].last(), Some(Item::Reversed { .. }));
+                let here = after_reversed.then(|| motion::end_pose(&items[h], &target_kept));
+                let jump = here
+                    .as_ref()
+                    .map_or(0.0, |p| (state.pose.wrist - p.wrist).length());
+                if let (Some(here), Some(Item::Reversed { t0, t1, .. })) =
+                    (here, items[h].last_mut())
+                    && jump > 0.01
+                {
+                    let end = *t1;
+                    let d =
+                        crate::timing::min_duration(jump, Profile::Smooth).min(0.5 * (end - *t0));
+                    *t1 = end - d;
+                    items[h].push(Item::Stroke(Stroke::new(
+                        end - d,
+                        end,
+                        here,
+                        state.pose.clone(),
+                        Path::Line,
+                        Profile::Smooth,
+                    )));
                 }
                 p.plan_ending(mo, &mut state, &mut t, &mut items[h], &mut ends_last);
             }

@@ -698,3 +698,27 @@ fn a_zigzag_swings_half_as_wide_as_its_length() {
         "moving {len:.3} m down the wrist swings {swing:.3} m sideways"
     );
 }
+
+#[test]
+fn after_backwards_motions_a_motion_in_phase_begins_where_the_hand_would_be_in_phase() {
+    let rig = rig();
+    let sigml = br#"<sigml><hamgestural_sign gloss="T">
+      <sign_manual both_hands="true" lr_symm="true" outofphase="true">
+        <handconfig handshape="flat" extfidir="o" palmor="l"/>
+        <location_bodyarm location="chest"/>
+        <directedmotion direction="d" zigzag_style="wavy"/>
+        <tgt_motion><changeposture/><handconfig handshape="fist"/></tgt_motion>
+      </sign_manual></hamgestural_sign></sigml>"#;
+    let parsed = signcast_sigml::parse(sigml);
+    assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
+    let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
+    assert!(s.failures.is_empty(), "{:?}", s.failures);
+    let w = rig.sk.world(&s.clip.sample(s.clip.signs[0].end).rotations);
+    let (d, n) = (w.pos[rig.sk.arms[0].wrist], w.pos[rig.sk.arms[1].wrist]);
+    // Both hands end the posture change one move below the chest, not the other hand back up
+    // where its backwards movement ended.
+    assert!(
+        (d.y - n.y).abs() < 0.01,
+        "the dominant wrist ends at {d}, the other at {n}"
+    );
+}
