@@ -39,6 +39,15 @@ fn directed(d: Direction) -> Motion {
     Motion::new(MotionKind::Directed(DirectedMotion::new(d)))
 }
 
+/// The synthesis of a SiGML document that must parse cleanly and synthesize every sign.
+fn synthesize_checked(rig: &Rig, sigml: &[u8]) -> signcast_synth::Synthesis {
+    let parsed = signcast_sigml::parse(sigml);
+    assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
+    let s = synthesize_with(&parsed.document, rig, &Options { fps: 25.0 });
+    assert!(s.failures.is_empty(), "{:?}", s.failures);
+    s
+}
+
 /// World position of the dominant wrist at time t.
 fn wrist_at(rig: &Rig, clip: &signcast_clip::Clip, t: f32) -> Vec3 {
     let pose = clip.sample(t);
@@ -240,10 +249,7 @@ fn an_arm_site_of_the_dominant_hand_is_on_the_other_arm() {
           <location_bodyarm location="chest"/>
         </split_location>
       </sign_manual></hamgestural_sign></sigml>"#;
-    let parsed = signcast_sigml::parse(sigml);
-    assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
-    let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
-    assert!(s.failures.is_empty(), "{:?}", s.failures);
+    let s = synthesize_checked(&rig, sigml);
     let span = &s.clip.signs[0];
     // The held posture, after the transition into it.
     let pose = s.clip.sample(span.end - 0.02);
@@ -263,10 +269,7 @@ fn end_and_arrival(rig: &Rig, manual: &str) -> (Vec3, f32) {
     let sigml = format!(
         r#"<sigml><hamgestural_sign gloss="T"><sign_manual {manual}</sign_manual></hamgestural_sign></sigml>"#
     );
-    let parsed = signcast_sigml::parse(sigml.as_bytes());
-    assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
-    let s = synthesize_with(&parsed.document, rig, &Options { fps: 25.0 });
-    assert!(s.failures.is_empty(), "{:?}", s.failures);
+    let s = synthesize_checked(rig, sigml.as_bytes());
     let span = &s.clip.signs[0];
     let end = wrist_at(rig, &s.clip, span.end);
     let mut t = span.start;
@@ -335,19 +338,14 @@ fn an_arm_site_as_the_location_of_both_hands_is_left_out() {
 #[test]
 fn both_hands_between_a_central_site_and_one_beside_the_body_are_each_on_their_side() {
     let rig = rig();
-    // How far apart the wrists are once the hands have reached the sign's location.
     let apart = |location: &str| {
-        let sigml = format!(
-            r#"<sigml><hamgestural_sign gloss="T"><sign_manual both_hands="true" lr_symm="true">
-            <handconfig handshape="flat" extfidir="u" palmor="u"/>{location}
-            </sign_manual></hamgestural_sign></sigml>"#
-        );
-        let parsed = signcast_sigml::parse(sigml.as_bytes());
-        assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
-        let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
-        let pose = s.clip.sample(s.clip.signs[0].end);
-        let w = rig.sk.world(&pose.rotations);
-        (w.pos[rig.sk.arms[0].wrist] - w.pos[rig.sk.arms[1].wrist]).length()
+        palms_apart(
+            &rig,
+            &format!(
+                r#"both_hands="true" lr_symm="true">
+                <handconfig handshape="flat" extfidir="u" palmor="u"/>{location}"#
+            ),
+        )
     };
     let central = apart(r#"<location_bodyarm location="shouldertop" second_location="head"/>"#);
     let beside = apart(
@@ -364,22 +362,16 @@ fn a_passive_hand_in_front_of_the_chest_is_placed_by_its_handshapes_own_point() 
     let rig = rig();
     // The passive hand's index tip (a pointing shape) and palm centre (a flat hand) where the
     // dominant hand has reached the chest.
-    let placed = |shape: &str, site: &str| {
-        let manual = format!(
+    let manual = |shape: &str| {
+        format!(
             r#"><split_handconfig><handconfig handshape="finger2"/><handconfig handshape="{shape}"/>
             </split_handconfig>
             <split_handconfig><handconfig extfidir="l" palmor="l"/>
             <handconfig extfidir="r" palmor="r"/></split_handconfig>
             <location_bodyarm location="chest" contact="close"/>"#
-        );
-        site_at_end(&rig, &manual, site)
+        )
     };
-    let tip = placed("finger2", "H-L2-TIP");
-    let palm = placed("flat", "H-LP");
-    assert!(
-        (tip - palm).length() < 0.01,
-        "the pointing hand's index tip is at {tip}, the flat hand's palm at {palm}"
-    );
+    assert_placed_by_own_point(&rig, manual, 'L');
 }
 
 #[test]
@@ -394,10 +386,7 @@ fn a_first_constellation_touching_where_it_stands_makes_a_later_body_location_a_
         <tgt_motion><changeposture/><handconfig extfidir="l" palmor="d"/>
           <location_bodyarm location="chest"/></tgt_motion>
       </sign_manual></hamgestural_sign></sigml>"#;
-    let parsed = signcast_sigml::parse(sigml);
-    assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
-    let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
-    assert!(s.failures.is_empty(), "{:?}", s.failures);
+    let s = synthesize_checked(&rig, sigml);
     let pose = s.clip.sample(s.clip.signs[0].end);
     let w = rig.sk.world(&pose.rotations);
     let tip = rig.sk.site_world(&w, "H-R2-TIP").unwrap();
@@ -416,12 +405,15 @@ fn site_at_end(rig: &Rig, manual: &str, site: &str) -> Vec3 {
     let sigml = format!(
         r#"<sigml><hamgestural_sign gloss="T"><sign_manual {manual}</sign_manual></hamgestural_sign></sigml>"#
     );
-    let parsed = signcast_sigml::parse(sigml.as_bytes());
-    assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
-    let s = synthesize_with(&parsed.document, rig, &Options { fps: 25.0 });
+    let s = synthesize_checked(rig, sigml.as_bytes());
     let pose = s.clip.sample(s.clip.signs[0].end);
     let w = rig.sk.world(&pose.rotations);
     rig.sk.site_world(&w, site).unwrap()
+}
+
+/// How far apart the palm centres are once both hands of `manual` have reached its location.
+fn palms_apart(rig: &Rig, manual: &str) -> f32 {
+    (site_at_end(rig, manual, "H-RP") - site_at_end(rig, manual, "H-LP")).length()
 }
 
 #[test]
@@ -429,12 +421,16 @@ fn a_lone_hand_without_a_location_is_placed_by_its_handshapes_own_point() {
     let rig = rig();
     // The dominant hand's index tip (a pointing shape) and palm centre (a flat hand) once it
     // has reached the sign's start in neutral space.
-    let placed = |shape: &str, site: &str| {
-        let manual = format!(r#"><handconfig handshape="{shape}" extfidir="o" palmor="d"/>"#);
-        site_at_end(&rig, &manual, site)
-    };
-    let tip = placed("finger2", "H-R2-TIP");
-    let palm = placed("flat", "H-RP");
+    let manual =
+        |shape: &str| format!(r#"><handconfig handshape="{shape}" extfidir="o" palmor="d"/>"#);
+    assert_placed_by_own_point(&rig, manual, 'R');
+}
+
+/// The hand on `side` (R or L) of `manual(shape)` ends with a pointing hand's index tip where
+/// a flat hand's palm centre is: each handshape is placed by its own point.
+fn assert_placed_by_own_point(rig: &Rig, manual: impl Fn(&str) -> String, side: char) {
+    let tip = site_at_end(rig, &manual("finger2"), &format!("H-{side}2-TIP"));
+    let palm = site_at_end(rig, &manual("flat"), &format!("H-{side}P"));
     assert!(
         (tip - palm).length() < 0.01,
         "the pointing hand's index tip is at {tip}, the flat hand's palm at {palm}"
@@ -444,14 +440,15 @@ fn a_lone_hand_without_a_location_is_placed_by_its_handshapes_own_point() {
 #[test]
 fn both_hands_close_to_the_middle_of_the_face_stand_either_side_of_it() {
     let rig = rig();
-    // How far apart the palms are once both hands have reached the location.
     let apart = |location: &str| {
-        let manual = format!(
-            r#"both_hands="true" lr_symm="true">
-            <handconfig handshape="finger2345" extfidir="o" palmor="d"/>
-            <location_bodyarm location="{location}" contact="close"/>"#
-        );
-        (site_at_end(&rig, &manual, "H-RP") - site_at_end(&rig, &manual, "H-LP")).length()
+        palms_apart(
+            &rig,
+            &format!(
+                r#"both_hands="true" lr_symm="true">
+                <handconfig handshape="finger2345" extfidir="o" palmor="d"/>
+                <location_bodyarm location="{location}" contact="close"/>"#
+            ),
+        )
     };
     let chin = apart("chin");
     let chest = apart("chest");
@@ -493,10 +490,7 @@ fn both_hands_at_each_others_sites_are_centred_on_the_neutral_place() {
             </split_location>
             </sign_manual></hamgestural_sign></sigml>"#
         );
-        let parsed = signcast_sigml::parse(sigml.as_bytes());
-        assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
-        let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
-        assert!(s.failures.is_empty(), "{:?}", s.failures);
+        let s = synthesize_checked(&rig, sigml.as_bytes());
         let pose = s.clip.sample(s.clip.signs[0].end);
         let w = rig.sk.world(&pose.rotations);
         (
@@ -530,10 +524,7 @@ fn hands_meeting_at_their_sites_are_moved_by_the_targets_own_movement() {
             </handconstellation></tgt_motion>
             </sign_manual></hamgestural_sign></sigml>"#
         );
-        let parsed = signcast_sigml::parse(sigml.as_bytes());
-        assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
-        let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
-        assert!(s.failures.is_empty(), "{:?}", s.failures);
+        let s = synthesize_checked(&rig, sigml.as_bytes());
         let pose = s.clip.sample(s.clip.signs[0].end);
         rig.sk.world(&pose.rotations).pos[rig.sk.arms[1].wrist]
     };
@@ -588,10 +579,7 @@ fn a_zigzag_moving_sideways_swings_level_in_first() {
         <location_bodyarm location="chest"/>
         <directedmotion direction="r" zigzag_style="wavy"/>
       </sign_manual></hamgestural_sign></sigml>"#;
-    let parsed = signcast_sigml::parse(sigml);
-    assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
-    let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
-    assert!(s.failures.is_empty(), "{:?}", s.failures);
+    let s = synthesize_checked(&rig, sigml);
     let span = &s.clip.signs[0];
     let end = wrist_at(&rig, &s.clip, span.end);
     // The movement itself: back from the end while the wrist was further left (the way into
@@ -634,10 +622,7 @@ fn a_vertical_zigzag_of_both_hands_swings_mirrored() {
         <location_bodyarm location="chest"/>
         <directedmotion direction="d" zigzag_style="wavy"/>
       </sign_manual></hamgestural_sign></sigml>"#;
-    let parsed = signcast_sigml::parse(sigml);
-    assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
-    let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
-    assert!(s.failures.is_empty(), "{:?}", s.failures);
+    let s = synthesize_checked(&rig, sigml);
     let span = &s.clip.signs[0];
     let wrists = |t: f32| {
         let w = rig.sk.world(&s.clip.sample(t).rotations);
@@ -670,10 +655,7 @@ fn a_zigzag_swings_half_as_wide_as_its_length() {
         <location_bodyarm location="chest"/>
         <directedmotion direction="d" zigzag_style="wavy"/>
       </sign_manual></hamgestural_sign></sigml>"#;
-    let parsed = signcast_sigml::parse(sigml);
-    assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
-    let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
-    assert!(s.failures.is_empty(), "{:?}", s.failures);
+    let s = synthesize_checked(&rig, sigml);
     let span = &s.clip.signs[0];
     // The movement down: back from the end while the wrist was higher (the way into the
     // location came up from below).
@@ -709,10 +691,7 @@ fn after_backwards_motions_a_motion_in_phase_begins_where_the_hand_would_be_in_p
         <directedmotion direction="d" zigzag_style="wavy"/>
         <tgt_motion><changeposture/><handconfig handshape="fist"/></tgt_motion>
       </sign_manual></hamgestural_sign></sigml>"#;
-    let parsed = signcast_sigml::parse(sigml);
-    assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
-    let s = synthesize_with(&parsed.document, &rig, &Options { fps: 25.0 });
-    assert!(s.failures.is_empty(), "{:?}", s.failures);
+    let s = synthesize_checked(&rig, sigml);
     let w = rig.sk.world(&s.clip.sample(s.clip.signs[0].end).rotations);
     let (d, n) = (w.pos[rig.sk.arms[0].wrist], w.pos[rig.sk.arms[1].wrist]);
     // Both hands end the posture change one move below the chest, not the other hand back up
