@@ -404,15 +404,23 @@ fn face_target(
         normal
     };
     let mut point = p;
-    if col.abs() > 1.5 {
-        // Beside: further out to that side.
-        point.x -= col.signum() * sp.head_distance * 0.6;
-    }
-    match contact {
-        Some(BodyContact::Close) => point += normal * sp.head_distance,
-        Some(BodyContact::Armextended) => point += normal * (sp.head_distance + 2.0 * sp.layer),
-        _ => {}
-    }
+    let outwards = Vec3::new(-col.signum(), 0.0, 0.0);
+    // Beside: further out to that side.
+    let beside = if col.abs() > 1.5 {
+        outwards * (sp.head_distance * 0.6)
+    } else {
+        Vec3::ZERO
+    };
+    point += match contact {
+        // Close beside the face on the hand's own side is a hand's distance out to that side,
+        // a little in front: measured on `australia`, `knowledge` and `wales` (about 11 cm
+        // sideways and 3 cm forward of the site), not beside and then a hand's distance
+        // forward. Across the face (`ugly`) Animgen's hand stays nearer the centre than that.
+        Some(BodyContact::Close) if col > 1.5 => (outwards + normal * 0.3) * sp.head_distance,
+        Some(BodyContact::Close) => beside + normal * sp.head_distance,
+        Some(BodyContact::Armextended) => beside + normal * (sp.head_distance + 2.0 * sp.layer),
+        _ => beside,
+    };
     Target {
         point,
         hand_point: HandPoint::Default,

@@ -701,3 +701,27 @@ fn after_backwards_motions_a_motion_in_phase_begins_where_the_hand_would_be_in_p
         "the dominant wrist ends at {d}, the other at {n}"
     );
 }
+
+#[test]
+fn a_hand_close_beside_the_face_is_out_to_that_side_not_in_front() {
+    let rig = rig();
+    let tip = |contact: &str| {
+        site_at_end(
+            &rig,
+            &format!(
+                r#">
+                <handconfig handshape="finger2" extfidir="u" palmor="l"/>
+                <location_bodyarm location="nose" side="right_beside"{contact}/>"#
+            ),
+            "H-R2-TIP",
+        )
+    };
+    let (beside, close) = (tip(""), tip(r#" contact="close""#));
+    // Close beside: a hand's distance out to the side and a little in front of the nose, i.e.
+    // further out than plain beside and not a whole hand's distance in front of it.
+    let d = close - beside;
+    assert!(
+        d.x < -0.02 && d.z < 0.05,
+        "close beside the nose the index tip is at {close}, beside it at {beside}"
+    );
+}
