@@ -405,9 +405,19 @@ fn face_target(
     };
     let mut point = p;
     let outwards = Vec3::new(-col.signum(), 0.0, 0.0);
-    // Beside: further out to that side.
+    // Beside: further out to that side, as far again as the site is from its centre
+    // counterpart (measured on `donotunderstand`, `remind` and `vegetable`: 2.5–3.4 cm at the
+    // forehead, not 6), or 0.6 of the head distance from a site without one (ear, cheek, teeth).
     let beside = if col.abs() > 1.5 {
-        outwards * (sp.head_distance * 0.6)
+        let off = sk
+            .site_world(rest, &format!("{stem}-C"))
+            .map_or(0.0, |c| (p.x - c.x).abs());
+        let out = if off > 0.005 {
+            off
+        } else {
+            sp.head_distance * 0.6
+        };
+        outwards * out
     } else {
         Vec3::ZERO
     };

@@ -120,6 +120,8 @@ pub fn tiny_asd() -> Asd {
         ("T-LC", root, Vec3::new(0.09, 0.3, 0.11)),
         ("S-chin-C", head, Vec3::new(0.0, 0.05, 0.1)),
         ("S-nose-C", head, Vec3::new(0.0, 0.12, 0.11)),
+        ("S-forehead-C", head, Vec3::new(0.0, 0.18, 0.1)),
+        ("S-forehead-R", head, Vec3::new(-0.025, 0.18, 0.095)),
         ("S-ear-L", head, Vec3::new(0.08, 0.12, 0.0)),
         ("S-ear-R", head, Vec3::new(-0.08, 0.12, 0.0)),
         ("S-headtop-C", head, Vec3::new(0.0, 0.25, 0.0)),

@@ -725,3 +725,25 @@ fn a_hand_close_beside_the_face_is_out_to_that_side_not_in_front() {
         "close beside the nose the index tip is at {close}, beside it at {beside}"
     );
 }
+
+#[test]
+fn beside_a_face_site_off_the_middle_is_as_far_again_out() {
+    let rig = rig();
+    let tip = |side: &str| {
+        site_at_end(
+            &rig,
+            &format!(
+                r#">
+                <handconfig handshape="finger2" extfidir="u" palmor="l"/>
+                <location_bodyarm location="forehead" side="{side}"/>"#
+            ),
+            "H-R2-TIP",
+        )
+    };
+    let (at, beside) = (tip("right_at"), tip("right_beside"));
+    // The tiny avatar's right forehead site is 2.5 cm right of its centre one.
+    assert!(
+        (at.x - beside.x - 0.025).abs() < 0.005,
+        "beside the forehead the index tip is at {beside}, at its right side at {at}"
+    );
+}
