@@ -308,6 +308,69 @@ impl Item {
     }
 }
 
+/// The handshape of `shaping` and the wrist and orientation of `moving`, joined in parallel
+/// from `start`; `None` when either holds anything but straight strokes.
+fn shaped_apart(shaping: &[Item], moving: &[Item], start: &HandPose) -> Option<Item> {
+    let part = |items: &[Item], fingers: bool| {
+        items
+            .iter()
+            .map(|it| keep_part(it, start, fingers))
+            .collect::<Option<Vec<_>>>()
+    };
+    let t0 = shaping.first()?.start().min(moving.first()?.start());
+    let t1 = shaping.last()?.end().max(moving.last()?.end());
+    let parts = vec![part(shaping, true)?, part(moving, false)?];
+    Some(Item::par(t0, t1, start.clone(), parts))
+}
+
+/// `item` with only its fingers (`fingers`) or only its wrist and orientation changing, the
+/// rest held as `start` has it; `None` for anything but straight strokes.
+fn keep_part(item: &Item, start: &HandPose, fingers: bool) -> Option<Item> {
+    let hold = |p: &mut HandPose| {
+        if fingers {
+            p.wrist = start.wrist;
+            p.rot = start.rot;
+        } else {
+            p.fingers.clone_from(&start.fingers);
+        }
+    };
+    match item {
+        Item::Stroke(s) if s.path == Path::Line => {
+            let (mut from, mut to) = (s.from.clone(), s.to.clone());
+            hold(&mut from);
+            hold(&mut to);
+            Some(Item::Stroke(Stroke::new(
+                s.t0,
+                s.t1,
+                from,
+                to,
+                Path::Line,
+                s.profile,
+            )))
+        }
+        Item::Par {
+            t0,
+            t1,
+            start: own,
+            parts,
+            ..
+        } => {
+            let parts = parts
+                .iter()
+                .map(|part| {
+                    part.iter()
+                        .map(|it| keep_part(it, start, fingers))
+                        .collect()
+                })
+                .collect::<Option<Vec<_>>>()?;
+            let mut own = own.clone();
+            hold(&mut own);
+            Some(Item::par(*t0, *t1, own, parts))
+        }
+        _ => None,
+    }
+}
+
 /// Whether evaluating `items` gives the fingers `fingers` at every time: plain strokes that
 /// keep the handshape they start in, which is `fingers` (anything else may change them).
 fn keeps_fingers(items: &[Item], fingers: &[Quat]) -> bool {
@@ -969,6 +1032,7 @@ impl Planner<'_> {
                 let placed = ms.iter().any(|c| self.places(c));
                 let straight = |c: &Motion| matches!(c.kind, MotionKind::Directed(_));
                 let paced = placed && ms.iter().any(straight);
+                let circles = |c: &Motion| matches!(c.kind, MotionKind::Circular(_));
                 for c in ms {
                     if placed && straight(c) {
                         continue;
@@ -978,6 +1042,20 @@ impl Planner<'_> {
                         let (mut t, mut items) = (t0, Vec::new());
                         inner.plan_timed(c, t1 - t0, &mut sub, &mut t, &mut items, &mut false);
                         (sub, items)
+                    } else if placed && self.places(c) && ms.iter().any(circles) {
+                        // Beside a circle, the hand moves and turns to the location with the
+                        // whole group but changes its handshape in the target's own time
+                        // (measured on `forgive`: the circle's centre comes down all the way,
+                        // the fingers open early; the whole target over the group opened them
+                        // late, finger rotation error 10.3 -> 17.6 deg).
+                        let (own_st, own) = inner.plan_on_copy(c, st, t0);
+                        let mut sub = st.clone();
+                        let (mut t, mut items) = (t0, Vec::new());
+                        inner.plan_timed(c, t1 - t0, &mut sub, &mut t, &mut items, &mut false);
+                        match shaped_apart(&own, &items, &start) {
+                            Some(split) => (sub, vec![split]),
+                            None => (own_st, own),
+                        }
                     } else {
                         inner.plan_on_copy(c, st, t0)
                     };

@@ -312,6 +312,41 @@ fn a_straight_movement_beside_a_target_at_a_body_location_adds_nothing_and_sets_
 }
 
 #[test]
+fn beside_a_circle_a_target_at_a_body_location_takes_the_whole_group_to_get_there() {
+    let rig = rig();
+    let start = r#">
+        <handconfig handshape="finger2" extfidir="u" palmor="u"/>
+        <location_bodyarm location="underchin"/>"#;
+    let target = r#"<tgt_motion><changeposture/><handconfig handshape="finger2345"/>
+        <handconfig extfidir="o" palmor="d"/><location_bodyarm location="chest"/></tgt_motion>"#;
+    // The time the wrist first comes within 5 mm of the height where the sign ends (a circle
+    // about the vertical axis moves it in no other way).
+    let lowered = |manual: &str| {
+        let sigml = format!(
+            r#"<sigml><hamgestural_sign gloss="T"><sign_manual {manual}</sign_manual></hamgestural_sign></sigml>"#
+        );
+        let s = synthesize_checked(&rig, sigml.as_bytes());
+        let span = &s.clip.signs[0];
+        let end = wrist_at(&rig, &s.clip, span.end).y;
+        let mut t = span.start;
+        while t < span.end && (wrist_at(&rig, &s.clip, t).y - end).abs() > 0.005 {
+            t += 0.01;
+        }
+        (t - span.start, span.end - span.start)
+    };
+    let (alone, _) = lowered(&format!("{start}{target}"));
+    let (beside, length) = lowered(&format!(
+        r#"{start}<par_motion>{target}<circularmotion axis="u"/></par_motion>"#
+    ));
+    // The circle is longer than the posture change: the hand comes down to the chest as the
+    // circle ends, not before it and circling there.
+    assert!(
+        beside > alone + 0.1 && beside > length - 0.15,
+        "down after {beside:.2} s of {length:.2} s beside a circle, {alone:.2} s alone"
+    );
+}
+
+#[test]
 fn an_arm_site_as_the_location_of_both_hands_is_left_out() {
     let rig = rig();
     let sign = |location: &str| {
