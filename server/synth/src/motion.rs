@@ -1338,7 +1338,7 @@ impl Planner<'_> {
                         w
                     }
                     None => {
-                        // Halfway between keeping the wrist and keeping the palm centre.
+                        // Between keeping the wrist (0) and keeping the palm centre (1), by POSTURE_PIVOT.
                         let palm_before = self.palm_world(&inner_end);
                         let palm_after = self.palm_at(inner_end.wrist, rot, &fingers);
                         let keep_palm = palm_before - (palm_after - inner_end.wrist);
