@@ -897,10 +897,15 @@ impl Planner<'_> {
     /// `m` planned from `t0` on a copy of `st`: the caller keeps what it wants of the copy's
     /// end state (the parts of a parallel motion, the inner motion of a target).
     fn plan_on_copy(&self, m: &Motion, st: &State, t0: f32) -> (State, Vec<Item>) {
+        self.plan_on_copy_timed(m, self.duration(m), st, t0)
+    }
+
+    /// [`Planner::plan_on_copy`] of `m` lasting `dur` (a part given its whole group's time).
+    fn plan_on_copy_timed(&self, m: &Motion, dur: f32, st: &State, t0: f32) -> (State, Vec<Item>) {
         let mut sub = st.clone();
         let mut t = t0;
         let mut items = Vec::new();
-        self.plan(m, &mut sub, &mut t, &mut items);
+        self.plan_timed(m, dur, &mut sub, &mut t, &mut items, &mut false);
         (sub, items)
     }
 
@@ -1031,28 +1036,25 @@ impl Planner<'_> {
                 // their targets are not added, and `form`'s slow `d` sets the pace).
                 let placed = ms.iter().any(|c| self.places(c));
                 let straight = |c: &Motion| matches!(c.kind, MotionKind::Directed(_));
-                let paced = placed && ms.iter().any(straight);
-                let circles = |c: &Motion| matches!(c.kind, MotionKind::Circular(_));
+                let beside_straight = ms.iter().any(straight);
+                let beside_circle = ms.iter().any(|c| matches!(c.kind, MotionKind::Circular(_)));
                 for c in ms {
                     if placed && straight(c) {
                         continue;
                     }
-                    let (sub, items) = if paced && self.places(c) {
-                        let mut sub = st.clone();
-                        let (mut t, mut items) = (t0, Vec::new());
-                        inner.plan_timed(c, t1 - t0, &mut sub, &mut t, &mut items, &mut false);
-                        (sub, items)
-                    } else if placed && self.places(c) && ms.iter().any(circles) {
+                    let (sub, items) = if !self.places(c) {
+                        inner.plan_on_copy(c, st, t0)
+                    } else if beside_straight {
+                        inner.plan_on_copy_timed(c, t1 - t0, st, t0)
+                    } else if beside_circle {
                         // Beside a circle, the hand moves and turns to the location with the
                         // whole group but changes its handshape in the target's own time
                         // (measured on `forgive`: the circle's centre comes down all the way,
                         // the fingers open early; the whole target over the group opened them
                         // late, finger rotation error 10.3 -> 17.6 deg).
                         let (own_st, own) = inner.plan_on_copy(c, st, t0);
-                        let mut sub = st.clone();
-                        let (mut t, mut items) = (t0, Vec::new());
-                        inner.plan_timed(c, t1 - t0, &mut sub, &mut t, &mut items, &mut false);
-                        match shaped_apart(&own, &items, &start) {
+                        let (sub, grouped) = inner.plan_on_copy_timed(c, t1 - t0, st, t0);
+                        match shaped_apart(&own, &grouped, &start) {
                             Some(split) => (sub, vec![split]),
                             None => (own_st, own),
                         }

@@ -373,15 +373,8 @@ fn an_arm_site_as_the_location_of_both_hands_is_left_out() {
 #[test]
 fn both_hands_between_a_central_site_and_one_beside_the_body_are_each_on_their_side() {
     let rig = rig();
-    let apart = |location: &str| {
-        palms_apart(
-            &rig,
-            &format!(
-                r#"both_hands="true" lr_symm="true">
-                <handconfig handshape="flat" extfidir="u" palmor="u"/>{location}"#
-            ),
-        )
-    };
+    let hand = r#"<handconfig handshape="flat" extfidir="u" palmor="u"/>"#;
+    let apart = |location: &str| palms_apart(&rig, hand, location);
     let central = apart(r#"<location_bodyarm location="shouldertop" second_location="head"/>"#);
     let beside = apart(
         r#"<location_bodyarm location="shouldertop" second_location="head" second_side="right_beside"/>"#,
@@ -446,9 +439,21 @@ fn site_at_end(rig: &Rig, manual: &str, site: &str) -> Vec3 {
     rig.sk.site_world(&w, site).unwrap()
 }
 
-/// How far apart the palm centres are once both hands of `manual` have reached its location.
-fn palms_apart(rig: &Rig, manual: &str) -> f32 {
-    (site_at_end(rig, manual, "H-RP") - site_at_end(rig, manual, "H-LP")).length()
+/// Where a one-handed sign puts the index tip of a hand pointing up, palm left, at the body
+/// location with `attrs`.
+fn pointing_tip_at(rig: &Rig, attrs: &str) -> Vec3 {
+    let manual = format!(
+        r#"><handconfig handshape="finger2" extfidir="u" palmor="l"/>
+        <location_bodyarm {attrs}/>"#
+    );
+    site_at_end(rig, &manual, "H-R2-TIP")
+}
+
+/// How far apart the palm centres are once both hands of a left/right symmetric sign with
+/// `handconfig` have reached `location`.
+fn palms_apart(rig: &Rig, handconfig: &str, location: &str) -> f32 {
+    let manual = format!(r#"both_hands="true" lr_symm="true">{handconfig}{location}"#);
+    (site_at_end(rig, &manual, "H-RP") - site_at_end(rig, &manual, "H-LP")).length()
 }
 
 #[test]
@@ -475,14 +480,12 @@ fn assert_placed_by_own_point(rig: &Rig, manual: impl Fn(&str) -> String, side: 
 #[test]
 fn both_hands_close_to_the_middle_of_the_face_stand_either_side_of_it() {
     let rig = rig();
-    let apart = |location: &str| {
+    let hand = r#"<handconfig handshape="finger2345" extfidir="o" palmor="d"/>"#;
+    let apart = |site: &str| {
         palms_apart(
             &rig,
-            &format!(
-                r#"both_hands="true" lr_symm="true">
-                <handconfig handshape="finger2345" extfidir="o" palmor="d"/>
-                <location_bodyarm location="{location}" contact="close"/>"#
-            ),
+            hand,
+            &format!(r#"<location_bodyarm location="{site}" contact="close"/>"#),
         )
     };
     let chin = apart("chin");
@@ -741,14 +744,9 @@ fn after_backwards_motions_a_motion_in_phase_begins_where_the_hand_would_be_in_p
 fn a_hand_close_beside_the_face_is_out_to_that_side_not_in_front() {
     let rig = rig();
     let tip = |contact: &str| {
-        site_at_end(
+        pointing_tip_at(
             &rig,
-            &format!(
-                r#">
-                <handconfig handshape="finger2" extfidir="u" palmor="l"/>
-                <location_bodyarm location="nose" side="right_beside"{contact}/>"#
-            ),
-            "H-R2-TIP",
+            &format!(r#"location="nose" side="right_beside"{contact}"#),
         )
     };
     let (beside, close) = (tip(""), tip(r#" contact="close""#));
@@ -764,17 +762,7 @@ fn a_hand_close_beside_the_face_is_out_to_that_side_not_in_front() {
 #[test]
 fn beside_a_face_site_off_the_middle_is_as_far_again_out() {
     let rig = rig();
-    let tip = |side: &str| {
-        site_at_end(
-            &rig,
-            &format!(
-                r#">
-                <handconfig handshape="finger2" extfidir="u" palmor="l"/>
-                <location_bodyarm location="forehead" side="{side}"/>"#
-            ),
-            "H-R2-TIP",
-        )
-    };
+    let tip = |side: &str| pointing_tip_at(&rig, &format!(r#"location="forehead" side="{side}""#));
     let (at, beside) = (tip("right_at"), tip("right_beside"));
     // The tiny avatar's right forehead site is 2.5 cm right of its centre one.
     assert!(
