@@ -1,6 +1,7 @@
-//! Arm inverse kinematics: shoulder, elbow and wrist rotations that put the wrist joint at a
-//! target with the hand in a given world orientation, with a natural elbow (down, slightly out
-//! and back) and the reach kept inside the arm's length.
+//! Arm inverse kinematics: clavicle, shoulder, elbow and wrist rotations that put the wrist
+//! joint at a target with the hand in a given world orientation, with a natural elbow (down,
+//! slightly out and back), the reach kept inside the arm's length, and the clavicle helping
+//! with targets near the shoulder and far from it as config's `bodyconstraints` ask.
 
 use glam::{Mat3, Quat, Vec3};
 
@@ -9,6 +10,7 @@ use crate::skeleton::{Arm, Hand, Skeleton, World};
 /// Local rotations of one arm's driven joints.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ArmPose {
+    pub clavicle: Quat,
     pub upper: Quat,
     pub lower: Quat,
     pub wrist: Quat,
@@ -18,16 +20,68 @@ impl ArmPose {
     /// Puts these rotations into `local`, the local rotations of every joint, at `arm`'s
     /// driven joints.
     pub fn set(&self, arm: &Arm, local: &mut [Quat]) {
+        local[arm.clavicle] = self.clavicle;
         local[arm.upper] = self.upper;
         local[arm.lower] = self.lower;
         local[arm.wrist] = self.wrist;
     }
 }
 
-/// Shortest shoulder-to-wrist distance kept, as a fraction of full reach (config
-/// `reachNearHard`), and the largest (an elbow never locks fully straight).
-const NEAR: f32 = 0.16;
-const FAR: f32 = 0.995;
+/// What config's `bodyconstraints` say about the arm's reach (fractions of full reach and
+/// radians).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reach {
+    /// Beyond this fraction of full reach the clavicle turns the shoulder towards the target
+    /// (`reachFar`).
+    pub far: f32,
+    /// Shortest shoulder-to-wrist distance kept (`reachNearHard`), and the multiple of it
+    /// within which the clavicle pulls the shoulder away from the target (`reachNearSoft`).
+    pub near_hard: f32,
+    pub near_soft: f32,
+    /// Largest clavicle turns (`maxScAngleUp`, `…Down`, `…Fwd`, `…Back`).
+    pub up: f32,
+    pub down: f32,
+    pub forward: f32,
+    pub back: f32,
+    /// Smallest exterior elbow angle: how straight the arm may get (`elbow_max_straightness`).
+    pub elbow_straightness: f32,
+}
+
+/// COMMON's values.
+impl Default for Reach {
+    fn default() -> Self {
+        Self {
+            far: 0.8,
+            near_hard: 0.16,
+            near_soft: 2.0,
+            up: 0.6,
+            down: 0.02,
+            forward: 0.6,
+            back: 0.6,
+            elbow_straightness: 0.25,
+        }
+    }
+}
+
+impl Reach {
+    pub fn from_config(c: &signcast_avatar::config::BodyConstraints) -> Self {
+        Self {
+            far: c.reach_far,
+            near_hard: c.reach_near_hard,
+            near_soft: c.reach_near_soft.max(1.0),
+            up: c.max_sc_angle_up,
+            down: c.max_sc_angle_down,
+            forward: c.max_sc_angle_fwd,
+            back: c.max_sc_angle_back,
+            elbow_straightness: c.elbow_max_straightness,
+        }
+    }
+}
+
+/// How far the clavicle moves the shoulder towards a target beyond `reachFar`, per metre the
+/// target lies beyond it (fitted to Animgen's shoulder on the corpus: 0.7 cm at 85 % of the
+/// reach, 1.4 cm at 90 %, where the down limit starts to hold it back). Not in config.
+const FAR_SHOULDER_SHARE: f32 = 0.22;
 
 /// Solves the arm of `hand` so that its wrist joint reaches `wrist_target` (clamped to the
 /// reachable shell) and the hand has world rotation `hand_rot`. `rest` is the world of the
@@ -35,11 +89,12 @@ const FAR: f32 = 0.995;
 pub fn solve(
     sk: &Skeleton,
     rest: &World,
+    reach: &Reach,
     hand: Hand,
     wrist_target: Vec3,
     hand_rot: Quat,
 ) -> ArmPose {
-    Prepared::new(sk, rest, hand).solve(wrist_target, hand_rot)
+    Prepared::new(sk, rest, reach, hand).solve(wrist_target, hand_rot)
 }
 
 /// What [`solve`] needs of one arm that does not change between targets, worked out once
@@ -48,6 +103,7 @@ pub fn solve(
 pub struct Prepared {
     shoulder: Vec3,
     clavicle_inv: Quat,
+    clavicle: Clavicle,
     upper_len: f32,
     fore_len: f32,
     /// The clamp of the shoulder-to-wrist distance (NEAR and FAR of the reach, and never
@@ -94,6 +150,102 @@ impl HingeTurn {
     }
 }
 
+/// The clavicle at rest and how far it may turn: it turns the shoulder about the clavicle's
+/// root (the sternoclavicular joint), measured as elevation and azimuth of the root-to-shoulder
+/// direction in the body's frame.
+#[derive(Debug, Clone, Copy)]
+struct Clavicle {
+    root: Vec3,
+    /// Root to shoulder at rest, its length and direction angles.
+    arm: Vec3,
+    elevation: f32,
+    azimuth: f32,
+    outward: f32,
+    /// World rotation at rest, its parent's inverse, and its local rotation at rest.
+    rest: Quat,
+    parent_inv: Quat,
+    bind: Quat,
+    /// Shoulder-to-wrist distances (metres) within which the shoulder is pulled away, and
+    /// beyond which it turns towards the target.
+    pull_within: f32,
+    turn_beyond: f32,
+    /// Turn limits (radians): up, down, forward, back.
+    limits: [f32; 4],
+}
+
+impl Clavicle {
+    fn new(sk: &Skeleton, rest: &World, reach: &Reach, hand: Hand, full: f32) -> Self {
+        let arm = &sk.arms[hand.index()];
+        let root = rest.pos[arm.clavicle];
+        let to_shoulder = rest.pos[arm.upper] - root;
+        let outward = hand.outward();
+        let (elevation, azimuth) = direction_angles(to_shoulder, outward);
+        let parent_inv =
+            sk.parents[arm.clavicle].map_or(Quat::IDENTITY, |p| rest.rot[p].conjugate());
+        Self {
+            root,
+            arm: to_shoulder,
+            elevation,
+            azimuth,
+            outward,
+            rest: rest.rot[arm.clavicle],
+            parent_inv,
+            bind: sk.bind[arm.clavicle],
+            pull_within: reach.near_soft * reach.near_hard * full,
+            turn_beyond: reach.far * full,
+            limits: [reach.up, reach.down, reach.forward, reach.back].map(|a| a.max(0.0)),
+        }
+    }
+
+    /// The clavicle's world turn for a wrist target `d` from the resting shoulder (`dist` its
+    /// length), or `None` where it stays at rest. Near the shoulder it pulls the shoulder
+    /// straight away from the target until the target is `pull_within` off; far out it turns
+    /// the shoulder towards the target by a share of the distance beyond `turn_beyond`, and
+    /// by what the arm cannot reach (`reachable`). The turn keeps its direction and is scaled
+    /// down to stay inside every limit (Animgen's shoulder drops 0.4 cm, the 0.02 rad down
+    /// limit, where more would be needed, and moves that much less in the other directions).
+    fn turn(&self, d: Vec3, dist: f32, reachable: f32) -> Option<Quat> {
+        let shift = if dist < self.pull_within {
+            let away = if dist > 1e-6 { -d / dist } else { Vec3::NEG_Z };
+            away * (self.pull_within - dist)
+        } else if dist > self.turn_beyond {
+            let beyond =
+                FAR_SHOULDER_SHARE * (dist - self.turn_beyond) + (dist - reachable).max(0.0);
+            d / dist * beyond
+        } else {
+            return None;
+        };
+        let (elevation, azimuth) = direction_angles(self.arm + shift, self.outward);
+        let (up, side) = (elevation - self.elevation, azimuth - self.azimuth);
+        let [max_up, max_down, max_fwd, max_back] = self.limits;
+        let limit = |a: f32, pos: f32, neg: f32| {
+            let m = if a >= 0.0 { pos } else { neg };
+            if a.abs() > m { m / a.abs() } else { 1.0 }
+        };
+        let k = limit(up, max_up, max_down).min(limit(side, max_fwd, max_back));
+        let to = direction(
+            self.elevation + k * up,
+            self.azimuth + k * side,
+            self.outward,
+        );
+        Some(Quat::from_rotation_arc(self.arm.normalize(), to))
+    }
+}
+
+/// Elevation (up from level) and azimuth (forward from straight out to the `outward` side) of
+/// `v`, radians.
+fn direction_angles(v: Vec3, outward: f32) -> (f32, f32) {
+    let level = Vec3::new(v.x, 0.0, v.z).length();
+    (v.y.atan2(level), v.z.atan2(outward * v.x))
+}
+
+/// The unit direction of [`direction_angles`].
+fn direction(elevation: f32, azimuth: f32, outward: f32) -> Vec3 {
+    let (se, ce) = elevation.sin_cos();
+    let (sa, ca) = azimuth.sin_cos();
+    Vec3::new(outward * ce * ca, se, ce * sa)
+}
+
 /// The rotation of a bone's local frame (axis, hinge, axis × hinge).
 fn local_frame(axis: Vec3, hinge: Vec3) -> Quat {
     let h = (hinge - axis * hinge.dot(axis)).normalize_or_zero();
@@ -102,19 +254,24 @@ fn local_frame(axis: Vec3, hinge: Vec3) -> Quat {
 
 impl Prepared {
     /// The constants of `hand`'s arm (`rest` as for [`solve`]).
-    pub fn new(sk: &Skeleton, rest: &World, hand: Hand) -> Self {
+    pub fn new(sk: &Skeleton, rest: &World, reach: &Reach, hand: Hand) -> Self {
         let arm = &sk.arms[hand.index()];
         let (a, b) = (arm.upper_len, arm.fore_len);
-        let reach = a + b;
+        let full = a + b;
         let upper = local_frame(arm_axis(sk, arm.lower), arm.hinge_upper);
         let lower = local_frame(arm_axis(sk, arm.wrist), arm.hinge_lower);
+        // The straightest elbow allowed: the exterior angle never below elbow_max_straightness.
+        let straight = (a * a + b * b + 2.0 * a * b * reach.elbow_straightness.cos())
+            .max(0.0)
+            .sqrt();
         Self {
             shoulder: rest.pos[arm.upper],
             clavicle_inv: rest.rot[arm.clavicle].conjugate(),
+            clavicle: Clavicle::new(sk, rest, reach, hand, full),
             upper_len: a,
             fore_len: b,
-            near: ((a - b).abs() + 1e-3).max(NEAR * reach),
-            far: FAR * reach,
+            near: ((a - b).abs() + 1e-3).max(reach.near_hard * full),
+            far: straight.min(full),
             pole: elbow_pole(hand),
             upper: HingeTurn::then(upper.conjugate()),
             lower: HingeTurn::then(lower.conjugate()),
@@ -133,6 +290,17 @@ impl Prepared {
     pub fn solve(&self, wrist_target: Vec3, hand_rot: Quat) -> ArmPose {
         let (a, b) = (self.upper_len, self.fore_len);
         let d = wrist_target - self.shoulder;
+        let dist = d.length();
+        let c = &self.clavicle;
+        let (shoulder, clavicle_inv, clavicle) = match c.turn(d, dist, self.far) {
+            None => (self.shoulder, self.clavicle_inv, c.bind),
+            Some(turn) => {
+                let world = turn * c.rest;
+                let local = (c.parent_inv * world).normalize();
+                (c.root + turn * c.arm, world.conjugate(), local)
+            }
+        };
+        let d = wrist_target - shoulder;
         let dist = d.length();
         // A target at the shoulder: reach straight down, as near as allowed.
         let (u, dist) = if dist < 1e-6 {
@@ -162,7 +330,8 @@ impl Prepared {
         // Unit to rounding already; normalised so that chains of them stay unit to an ulp
         // (a world rotation a few ulps short is 1e-3 rad off through acos).
         ArmPose {
-            upper: (self.clavicle_inv * upper_world).normalize(),
+            clavicle,
+            upper: (clavicle_inv * upper_world).normalize(),
             lower: bend.normalize(),
             wrist: (lower_world.conjugate() * hand_rot).normalize(),
         }
@@ -251,8 +420,11 @@ fn arm_axis(sk: &Skeleton, child: usize) -> Vec3 {
 
 /// The wrist position an arm pose gives (forward kinematics of the driven chain).
 pub fn wrist_position(sk: &Skeleton, rest: &World, arm: &Arm, pose: &ArmPose) -> Vec3 {
-    let ru = rest.rot[arm.clavicle] * pose.upper;
-    let elbow = rest.pos[arm.upper] + ru * sk.offsets[arm.lower];
+    let parent = sk.parents[arm.clavicle].map_or(Quat::IDENTITY, |p| rest.rot[p]);
+    let rc = parent * pose.clavicle;
+    let shoulder = rest.pos[arm.clavicle] + rc * sk.offsets[arm.upper];
+    let ru = rc * pose.upper;
+    let elbow = shoulder + ru * sk.offsets[arm.lower];
     let rl = ru * pose.lower;
     elbow + rl * sk.offsets[arm.wrist]
 }
@@ -267,7 +439,7 @@ mod tests {
     fn held_solves_give_the_pose_of_fresh_solves() {
         let sk = crate::testing::tiny_skeleton();
         let rest = sk.world(&sk.bind);
-        let prepared = Prepared::new(&sk, &rest, Hand::Dominant);
+        let prepared = Prepared::new(&sk, &rest, &Reach::default(), Hand::Dominant);
         let mut held = Held::new(prepared);
         let shoulder = rest.pos[sk.arms[0].upper];
         let (a, b) = (
@@ -301,7 +473,15 @@ mod tests {
         let sk = crate::testing::tiny_skeleton();
         let rest = sk.world(&sk.bind);
         let arm = &sk.arms[0];
-        let prepared = Prepared::new(&sk, &rest, Hand::Dominant);
+        // A clavicle that cannot turn, so that the shoulder stays where it rests.
+        let fixed = Reach {
+            up: 0.0,
+            down: 0.0,
+            forward: 0.0,
+            back: 0.0,
+            ..Reach::default()
+        };
+        let prepared = Prepared::new(&sk, &rest, &fixed, Hand::Dominant);
         let shoulder = prepared.shoulder;
         for offset in [
             Vec3::new(0.1, -0.3, 0.3),
@@ -334,6 +514,65 @@ mod tests {
         }
     }
 
+    /// The solved shoulder and wrist (forward kinematics of the whole pose, clavicle included).
+    fn shoulder_and_wrist(sk: &Skeleton, pose: &ArmPose) -> (Vec3, Vec3) {
+        let arm = &sk.arms[0];
+        let mut local = sk.bind.clone();
+        pose.set(arm, &mut local);
+        let w = sk.world(&local);
+        (w.pos[arm.upper], w.pos[arm.wrist])
+    }
+
+    /// Config's reach rules for the clavicle: at rest in the middle of the reach (bit for bit
+    /// the bind rotation); a target near the shoulder pulls the shoulder away from it, the
+    /// drop kept within the 0.02 rad down limit; a target beyond the arm's reach is reached,
+    /// the shoulder turned towards it. The wrist reaches every target.
+    #[test]
+    fn the_clavicle_helps_near_and_far_targets_within_its_limits() {
+        let sk = crate::testing::tiny_skeleton();
+        let rest = sk.world(&sk.bind);
+        let arm = &sk.arms[0];
+        let reach = Reach::default();
+        let prepared = Prepared::new(&sk, &rest, &reach, Hand::Dominant);
+        let shoulder = rest.pos[arm.upper];
+        let full = arm.upper_len + arm.fore_len;
+        let clavicle_len = sk.offsets[arm.upper].length();
+
+        let middle = prepared.solve(shoulder + Vec3::new(0.05, -0.2, 0.25), Quat::IDENTITY);
+        assert_eq!(middle.clavicle, sk.bind[arm.clavicle]);
+
+        // In front of the shoulder and a little below it: pulled back (and up, away from it).
+        let near = shoulder + Vec3::new(0.0, -0.03, 0.06);
+        let pose = prepared.solve(near, Quat::IDENTITY);
+        let (s, w) = shoulder_and_wrist(&sk, &pose);
+        assert!(
+            (w - near).length() < 1e-3,
+            "near target missed: {w} for {near}"
+        );
+        assert!(s.z < shoulder.z - 0.01, "shoulder not pulled back: {s}");
+        assert!((near - s).length() > (near - shoulder).length() + 0.01);
+        // Above the shoulder: pulling away from it would drop the shoulder; the drop is held
+        // at the down limit.
+        let above = shoulder + Vec3::new(0.0, 0.1, 0.03);
+        let (s, w) = shoulder_and_wrist(&sk, &prepared.solve(above, Quat::IDENTITY));
+        assert!((w - above).length() < 1e-3, "target above missed: {w}");
+        assert!(
+            s.y > shoulder.y - clavicle_len * reach.down.sin() - 1e-4,
+            "shoulder dropped past the limit: {s}"
+        );
+
+        let far = shoulder + Vec3::new(0.0, 0.0, 1.05 * full);
+        let (s, w) = shoulder_and_wrist(&sk, &prepared.solve(far, Quat::IDENTITY));
+        assert!(
+            (w - far).length() < 1e-3,
+            "far target missed: {w} for {far}"
+        );
+        assert!(
+            s.z > shoulder.z + 0.05 * full * 0.9,
+            "shoulder not forward: {s}"
+        );
+    }
+
     /// An avatar whose forearm is almost nothing long (the near limit past the far one) is
     /// solved, not a panic.
     #[test]
@@ -346,7 +585,7 @@ mod tests {
         }
         let sk = Skeleton::from_asd(&asd).unwrap();
         let rest = sk.world(&sk.bind);
-        let arm = Prepared::new(&sk, &rest, Hand::Dominant);
+        let arm = Prepared::new(&sk, &rest, &Reach::default(), Hand::Dominant);
         let pose = arm.solve(
             rest.pos[sk.arms[0].upper] + Vec3::new(0.1, -0.2, 0.2),
             Quat::IDENTITY,

@@ -276,7 +276,7 @@ fn key(
     let mut pool = Vec::new();
     let mut cursors = [KeyCursor::default(); 2];
     let mut arms = [Hand::Dominant, Hand::Nondominant]
-        .map(|h| crate::ik::Held::new(crate::ik::Prepared::new(sk, &rig.rest, h)));
+        .map(|h| crate::ik::Held::new(crate::ik::Prepared::new(sk, &rig.rest, &rig.reach, h)));
     for (i, &t) in source.iter().enumerate().skip(reused) {
         let mut at = [Vec3::ZERO; 2];
         for hand in [Hand::Dominant, Hand::Nondominant] {

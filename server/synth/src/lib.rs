@@ -99,6 +99,8 @@ pub struct Settings {
     pub timing: Timing,
     pub space: SpaceConfig,
     pub geometry: Geometry,
+    /// The arm's reach and the clavicle's limits (`bodyconstraints`).
+    pub reach: ik::Reach,
     /// The `<waitgesture>` element.
     pub wait: Option<signcast_avatar::xml::Element>,
 }
@@ -147,6 +149,7 @@ impl Settings {
             timing,
             space,
             geometry,
+            reach: ik::Reach::from_config(&c.body_constraints),
             wait: c.wait_gesture().cloned(),
         }
     }
@@ -161,6 +164,7 @@ pub struct Rig {
     pub space: Space,
     pub timing: Timing,
     pub geometry: Geometry,
+    pub reach: ik::Reach,
     pub shaper: FingerShaper,
     /// The wait posture of each hand.
     pub wait: [HandPose; 2],
@@ -239,6 +243,7 @@ impl Rig {
             space,
             timing: settings.timing,
             geometry: settings.geometry,
+            reach: settings.reach,
             shaper,
             wait,
             sk,

@@ -814,7 +814,15 @@ fn other_arm_site(rig: &Rig, b: &BodyLocation, pose: &HandPose) -> Option<Vec3> 
     let sk = &rig.sk;
     let arm = &sk.arms[Hand::Nondominant.index()];
     let mut local = sk.bind.clone();
-    crate::ik::solve(sk, &rig.rest, Hand::Nondominant, pose.wrist, pose.rot).set(arm, &mut local);
+    crate::ik::solve(
+        sk,
+        &rig.rest,
+        &rig.reach,
+        Hand::Nondominant,
+        pose.wrist,
+        pose.rot,
+    )
+    .set(arm, &mut local);
     let world = sk.world(&local);
     location::with_side(name, Hand::Nondominant, |n| sk.site_world(&world, n))
 }

@@ -66,7 +66,7 @@ fn ik_reaches_targets_inside_the_arm_and_sets_the_hand_rotation() {
         shoulder + Vec3::new(-0.1, 0.1, 0.35),
         shoulder + Vec3::new(0.2, -0.1, 0.2),
     ] {
-        let pose = ik::solve(sk, &rig.rest, Hand::Dominant, target, hand_rot);
+        let pose = ik::solve(sk, &rig.rest, &rig.reach, Hand::Dominant, target, hand_rot);
         let mut local = sk.bind.clone();
         let arm = &sk.arms[0];
         pose.set(arm, &mut local);
@@ -86,21 +86,31 @@ fn ik_reaches_targets_inside_the_arm_and_sets_the_hand_rotation() {
     }
 }
 
+/// A target far out of reach: the clavicle turns the shoulder towards it as far as it may, and
+/// the arm reaches out from there, almost straight, along the target's direction.
 #[test]
 fn ik_clamps_unreachable_targets_along_their_direction() {
     let rig = rig();
     let sk = &rig.sk;
     let arm = &sk.arms[0];
-    let shoulder = rig.rest.pos[arm.upper];
+    let rest_shoulder = rig.rest.pos[arm.upper];
     let dir = Vec3::new(-0.3, -0.2, 0.9).normalize();
     let pose = ik::solve(
         sk,
         &rig.rest,
+        &rig.reach,
         Hand::Dominant,
-        shoulder + dir * 5.0,
+        rest_shoulder + dir * 5.0,
         Quat::IDENTITY,
     );
     let wrist = ik::wrist_position(sk, &rig.rest, arm, &pose);
+    let mut local = sk.bind.clone();
+    pose.set(arm, &mut local);
+    let shoulder = sk.world(&local).pos[arm.upper];
+    assert!(
+        (shoulder - rest_shoulder).dot(dir) > 0.01,
+        "the shoulder stays: {shoulder}"
+    );
     let reach = arm.upper_len + arm.fore_len;
     let d = wrist - shoulder;
     assert!(
@@ -108,7 +118,7 @@ fn ik_clamps_unreachable_targets_along_their_direction() {
         "{}",
         d.length()
     );
-    assert!(d.normalize().dot(dir) > 0.999);
+    assert!(d.normalize().dot(dir) > 0.999, "{}", d.normalize().dot(dir));
 }
 
 #[test]
