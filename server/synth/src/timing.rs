@@ -102,7 +102,7 @@ impl Timing {
 }
 
 /// How a move progresses over its normalised time.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Profile {
     /// Targetted: slow start, late and steep, landing softly (Animgen's damped controller).
     Targetted,
@@ -119,6 +119,13 @@ pub enum Profile {
     /// Bouncing (`bouncing`): there as for [`Profile::Halt`], then rebounding [`BOUNCE`] of the
     /// way back and settling at the end again [uncertain: no measured bounce].
     Bounce,
+    /// A tabulated profile ([`Profile::Targetted`], [`Profile::Lax`]) too steep for the step
+    /// limit, never steeper than `slope`: it falls behind the table where the table is steeper
+    /// and catches up in time to arrive where the table does ([`Profile::limited`]).
+    Capped {
+        table: &'static [f32; 11],
+        slope: f32,
+    },
 }
 
 /// The part of its time a halting move takes to get there ([`Profile::Halt`]).
@@ -158,12 +165,49 @@ impl Profile {
             }
             Profile::Targetted => &TARGETTED,
             Profile::Lax => &LAX,
+            Profile::Capped { table, slope } => {
+                // The highest curve under the table that rises no faster than `slope` (the
+                // table's lowest point less `slope` × time so far, plus `slope` × time), and
+                // at least as high as a run at `slope` must be to end at 1.
+                let behind = table
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| (i as f32 / 10.0, v))
+                    .take_while(|(x, _)| *x < u)
+                    .fold(tabled(table, u) - slope * u, |m, (x, v)| {
+                        m.min(v - slope * x)
+                    });
+                // Arriving where the table does, at its last tenth, when the slope allows
+                // (measured on `past`: arriving only at the end leaves its last frame 9 cm short).
+                let arrive: f32 = if tabled(table, 0.9) <= 0.9 * slope {
+                    0.9
+                } else {
+                    1.0
+                };
+                let reach = tabled(table, arrive.max(u)) - slope * (arrive - u).max(0.0);
+                return (slope * u + behind).max(reach).clamp(0.0, 1.0);
+            }
         };
-        let x = u * 10.0;
-        let i = (x.floor() as usize).min(9);
-        let f = x - i as f32;
-        table[i] + (table[i + 1] - table[i]) * f
+        tabled(table, u)
     }
+
+    /// The table a tabulated profile follows.
+    fn table(self) -> Option<&'static [f32; 11]> {
+        match self {
+            Profile::Targetted => Some(&TARGETTED),
+            Profile::Lax => Some(&LAX),
+            Profile::Capped { table, .. } => Some(table),
+            _ => None,
+        }
+    }
+}
+
+/// A table of progress at tenths of the time, read at `u` (0..=1) between its entries.
+fn tabled(table: &[f32; 11], u: f32) -> f32 {
+    let x = u * 10.0;
+    let i = (x.floor() as usize).min(9);
+    let f = x - i as f32;
+    table[i] + (table[i + 1] - table[i]) * f
 }
 
 impl Profile {
@@ -175,6 +219,7 @@ impl Profile {
             Profile::Linear => 1.0,
             Profile::Smooth => 1.5,
             Profile::Halt | Profile::Bounce => HALT_POWER / HALT_SPAN,
+            Profile::Capped { slope, .. } => slope,
         }
     }
 
@@ -182,7 +227,16 @@ impl Profile {
     /// seconds steps at most `max_step` metres between frames at `fps` (the 15 cm at
     /// 25 fps; Animgen itself jumps up to 36 cm).
     pub fn limited(self, distance: f32, duration: f32, fps: f32, max_step: f32) -> Profile {
-        let step = |p: Profile| p.peak_slope() * distance / (duration * fps).max(1e-6);
+        let frames = (duration * fps).max(1e-6);
+        let step = |p: Profile| p.peak_slope() * distance / frames;
+        // A tabulated profile keeps its shape, its steep stretch run at the fastest speed
+        // allowed (measured on the 240 ms signs `see`, `problem`, `past`, `know`: Animgen's
+        // approach from rest keeps the targetted shape, slow for half its time, however far).
+        let base = self.table().filter(|_| step(self) > max_step);
+        let slope = (max_step * fps).min(CAPPED_SPEED) * duration / distance.max(1e-6);
+        if let Some(table) = base.filter(|_| slope >= 1.0) {
+            return Profile::Capped { table, slope };
+        }
         for p in [self, Profile::Smooth, Profile::Linear] {
             if p.peak_slope() <= self.peak_slope() && step(p) <= max_step {
                 return p;
@@ -191,6 +245,10 @@ impl Profile {
         Profile::Linear
     }
 }
+
+/// The speed of a capped profile's steep stretch, m/s ([`Profile::Capped`]): it is kept up
+/// for several frames, so it stays under the speed at which keying slows the clip.
+const CAPPED_SPEED: f32 = 0.97 * crate::keying::MAX_WRIST_SPEED;
 
 /// Largest wrist step between frames that synthesis aims for, metres at [`STEP_FPS`].
 pub const MAX_STEP: f32 = 0.145;
@@ -214,6 +272,8 @@ mod tests {
             Profile::Linear,
             Profile::Smooth,
             Profile::Halt,
+            Profile::Targetted.limited(0.6, 0.27, 25.0, 0.145),
+            Profile::Lax.limited(0.9, 0.324, 25.0, 0.145),
         ] {
             assert_eq!(p.at(0.0), 0.0);
             assert!((p.at(1.0) - 1.0).abs() < 1e-6);

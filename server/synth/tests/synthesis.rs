@@ -780,3 +780,29 @@ fn beside_a_face_site_off_the_middle_is_as_far_again_out() {
         "beside the forehead the index tip is at {beside}, at its right side at {at}"
     );
 }
+
+#[test]
+fn a_long_approach_from_rest_keeps_the_targetted_slow_start() {
+    let rig = rig();
+    // 60 cm from rest to the chin in a 270 ms sign: too fast for the targetted profile's peak.
+    let sigml = br#"<sigml><hamgestural_sign gloss="T"><sign_manual>
+        <handconfig handshape="flat" extfidir="u" palmor="l"/>
+        <location_bodyarm location="chin"/>
+      </sign_manual></hamgestural_sign></sigml>"#;
+    let s = synthesize_checked(&rig, sigml);
+    let span = &s.clip.signs[0];
+    let at = |u: f32| wrist_at(&rig, &s.clip, span.start + u * (span.end - span.start));
+    let (from, to) = (at(0.0), at(1.0));
+    let way = (to - from).length();
+    assert!(way > 0.5, "the approach is {way} m");
+    // Still slow at 30 % of the time, as Animgen's (a smoothstep would be 22 % of the way).
+    let early = (at(0.3) - from).length() / way;
+    assert!(
+        early < 0.18,
+        "at 30 % of the time the wrist is {early} of the way"
+    );
+    // And no frame step above the limit.
+    let steps = (1..=27).map(|i| (at(i as f32 / 27.0) - at((i - 1) as f32 / 27.0)).length());
+    let fastest = steps.fold(0.0_f32, f32::max) * 27.0 / 6.75;
+    assert!(fastest < 0.15, "a frame step of {fastest} m");
+}
