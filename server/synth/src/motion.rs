@@ -131,6 +131,8 @@ pub struct Stroke {
     to: HandPose,
     pub path: Path,
     pub profile: Profile,
+    /// How a change of handshape progresses, where not as `profile` ([`Stroke::with_fingers`]).
+    finger_profile: Option<Profile>,
     /// What the fingers do, known once rather than compared joint by joint at every key.
     fingers: FingerChange,
 }
@@ -339,14 +341,10 @@ fn keep_part(item: &Item, start: &HandPose, fingers: bool) -> Option<Item> {
             let (mut from, mut to) = (s.from.clone(), s.to.clone());
             hold(&mut from);
             hold(&mut to);
-            Some(Item::Stroke(Stroke::new(
-                s.t0,
-                s.t1,
-                from,
-                to,
-                Path::Line,
-                s.profile,
-            )))
+            Some(Item::Stroke(Stroke {
+                finger_profile: s.finger_profile,
+                ..Stroke::new(s.t0, s.t1, from, to, Path::Line, s.profile)
+            }))
         }
         Item::Par {
             t0,
@@ -528,8 +526,15 @@ impl Stroke {
             to,
             path,
             profile,
+            finger_profile: None,
             fingers,
         }
+    }
+
+    /// The stroke with its handshape changing by `profile` instead of the stroke's own.
+    pub fn with_fingers(mut self, profile: Profile) -> Self {
+        self.finger_profile = Some(profile);
+        self
     }
 
     /// Whether the stroke leaves the fingers as it starts with them: it keeps its handshape and
@@ -582,13 +587,16 @@ impl Stroke {
                 // A copy, not one blend per finger joint per key (the blend of equal rotations
                 // differs from them by rounding only).
                 FingerChange::Keep => out.fingers.extend_from_slice(&self.from.fingers),
-                FingerChange::Blend(delta) => out.fingers.extend(
-                    self.from
-                        .fingers
-                        .iter()
-                        .zip(delta)
-                        .map(|(&a, &d)| (a + d * s).normalize()),
-                ),
+                FingerChange::Blend(delta) => {
+                    let s = self.finger_profile.map_or(s, |p| p.at(u));
+                    out.fingers.extend(
+                        self.from
+                            .fingers
+                            .iter()
+                            .zip(delta)
+                            .map(|(&a, &d)| (a + d * s).normalize()),
+                    )
+                }
             }
         }
         let played = if fingers {

@@ -119,6 +119,11 @@ pub enum Profile {
     /// Bouncing (`bouncing`): there as for [`Profile::Halt`], then rebounding [`BOUNCE`] of the
     /// way back and settling at the end again [uncertain: no measured bounce].
     Bounce,
+    /// The handshape's change in a sign's targetted transition from the previous posture
+    /// (the fingers are mostly there at 40 % of the time, while the wrist is a quarter way).
+    TargettedFingers,
+    /// The handshape's change in a sign's lax transition: most of it in the first frames.
+    LaxFingers,
     /// A tabulated profile ([`Profile::Targetted`], [`Profile::Lax`]) too steep for the step
     /// limit, never steeper than `slope`: it falls behind the table where the table is steeper
     /// and catches up in time to arrive where the table does ([`Profile::limited`]).
@@ -143,6 +148,16 @@ const TARGETTED: [f32; 11] = [
 const LAX: [f32; 11] = [
     0.0, 0.11, 0.28, 0.45, 0.62, 0.745, 0.835, 0.9, 0.945, 0.98, 1.0,
 ];
+/// Progress of the handshape in a targetted transition at tenths of its time, from Animgen's
+/// frames (the 42 static signs of 270 ms, within 0.002 of each other).
+const TARGETTED_FINGERS: [f32; 11] = [
+    0.0, 0.172, 0.363, 0.567, 0.701, 0.81, 0.897, 0.952, 0.984, 1.0, 1.0,
+];
+/// Progress of the handshape in a lax transition at tenths of its time, from Animgen's frames
+/// (the median of 517 signs with motions; the wrist's [`LAX`] is far behind it).
+const LAX_FINGERS: [f32; 11] = [
+    0.0, 0.471, 0.741, 0.875, 0.934, 0.963, 0.978, 0.988, 0.994, 0.998, 1.0,
+];
 
 impl Profile {
     /// Fraction of the way at normalised time `u` (0..=1).
@@ -165,6 +180,8 @@ impl Profile {
             }
             Profile::Targetted => &TARGETTED,
             Profile::Lax => &LAX,
+            Profile::TargettedFingers => &TARGETTED_FINGERS,
+            Profile::LaxFingers => &LAX_FINGERS,
             Profile::Capped { table, slope } => {
                 // The highest curve under the table that rises no faster than `slope` (the
                 // table's lowest point less `slope` × time so far, plus `slope` × time), and
@@ -219,6 +236,8 @@ impl Profile {
             Profile::Linear => 1.0,
             Profile::Smooth => 1.5,
             Profile::Halt | Profile::Bounce => HALT_POWER / HALT_SPAN,
+            Profile::TargettedFingers => 2.04,
+            Profile::LaxFingers => 4.71,
             Profile::Capped { slope, .. } => slope,
         }
     }
@@ -272,6 +291,8 @@ mod tests {
             Profile::Linear,
             Profile::Smooth,
             Profile::Halt,
+            Profile::TargettedFingers,
+            Profile::LaxFingers,
             Profile::Targetted.limited(0.6, 0.27, 25.0, 0.145),
             Profile::Lax.limited(0.9, 0.324, 25.0, 0.145),
         ] {

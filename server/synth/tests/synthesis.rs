@@ -806,3 +806,45 @@ fn a_long_approach_from_rest_keeps_the_targetted_slow_start() {
     let fastest = steps.fold(0.0_f32, f32::max) * 27.0 / 6.75;
     assert!(fastest < 0.15, "a frame step of {fastest} m");
 }
+
+#[test]
+fn the_first_handshape_is_taken_well_ahead_of_the_wrist() {
+    let rig = rig();
+    for motion in ["", r#"<directedmotion direction="u"/>"#] {
+        let sigml = format!(
+            r#"<sigml><hamgestural_sign gloss="T"><sign_manual>
+            <handconfig handshape="flat" extfidir="u" palmor="l"/>
+            <location_bodyarm location="chest"/>{motion}
+          </sign_manual></hamgestural_sign></sigml>"#
+        );
+        let parsed = signcast_sigml::parse(sigml.as_bytes());
+        // The hand comes from a bent handshape (the tiny avatar's own is its rest one).
+        let mut from = rig.wait.clone();
+        for q in &mut from[0].fingers {
+            *q = Quat::from_rotation_z(1.2) * *q;
+        }
+        let (items, _, _, _) =
+            signcast_synth::sequence::plan_sign(&rig, &parsed.document.signs[0], 0.0, &from)
+                .unwrap();
+        let first = &items[0];
+        let at = |t: f32| first.eval(first.start() + t * (first.end() - first.start()));
+        let bent = |t: f32| -> f32 {
+            let (a, b) = (at(t), at(1.0));
+            a.fingers
+                .iter()
+                .zip(&b.fingers)
+                .map(|(p, q)| p.angle_between(*q))
+                .sum()
+        };
+        let (shaped, moved) = (
+            1.0 - bent(0.25) / bent(0.0),
+            (at(0.25).wrist - at(0.0).wrist).length() / (at(1.0).wrist - at(0.0).wrist).length(),
+        );
+        // A quarter into the transition (targetted, or lax before motions) the fingers are far
+        // further on their way to the handshape than the wrist on its.
+        assert!(
+            shaped > moved + 0.3,
+            "{motion:?}: {shaped} of the handshape, {moved} of the way after a quarter"
+        );
+    }
+}
