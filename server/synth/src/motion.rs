@@ -131,8 +131,9 @@ pub struct Stroke {
     to: HandPose,
     pub path: Path,
     pub profile: Profile,
-    /// How a change of handshape progresses, where not as `profile` ([`Stroke::with_fingers`]).
-    finger_profile: Option<Profile>,
+    /// Whether a change of handshape leads the wrist ([`Profile::fingers`]) although this
+    /// stroke keeps the wrist where it is: another part of its parallel group moves it.
+    lead: bool,
     /// What the fingers do, known once rather than compared joint by joint at every key.
     fingers: FingerChange,
 }
@@ -191,7 +192,14 @@ pub enum Item {
 
 impl Item {
     /// Parallel `parts` from `start` over `t0..t1`.
-    pub fn par(t0: f32, t1: f32, start: HandPose, parts: Vec<Vec<Item>>) -> Item {
+    pub fn par(t0: f32, t1: f32, start: HandPose, mut parts: Vec<Vec<Item>>) -> Item {
+        // A handshape changing beside a movement is on the way too (measured on `check` and
+        // `get`: the fingers change beside a straight movement as in a transition).
+        if parts.iter().flatten().any(Item::travels) {
+            for item in parts.iter_mut().flatten() {
+                item.lead_fingers();
+            }
+        }
         let keeps_fingers = parts
             .iter()
             .map(|part| keeps_fingers(part, &start.fingers))
@@ -202,6 +210,24 @@ impl Item {
             start,
             parts,
             keeps_fingers,
+        }
+    }
+
+    /// Makes every stroke of the item change its handshape ahead of the wrist.
+    fn lead_fingers(&mut self) {
+        match self {
+            Item::Stroke(s) => s.lead = true,
+            Item::Par { parts, .. } => parts.iter_mut().flatten().for_each(Item::lead_fingers),
+            Item::Reversed { items, .. } => items.iter_mut().for_each(Item::lead_fingers),
+        }
+    }
+
+    /// Whether some stroke of the item takes the wrist somewhere else.
+    fn travels(&self) -> bool {
+        match self {
+            Item::Stroke(s) => s.travels(),
+            Item::Par { parts, .. } => parts.iter().flatten().any(Item::travels),
+            Item::Reversed { items, .. } => items.iter().any(Item::travels),
         }
     }
 
@@ -342,7 +368,7 @@ fn keep_part(item: &Item, start: &HandPose, fingers: bool) -> Option<Item> {
             hold(&mut from);
             hold(&mut to);
             Some(Item::Stroke(Stroke {
-                finger_profile: s.finger_profile,
+                lead: s.lead,
                 ..Stroke::new(s.t0, s.t1, from, to, Path::Line, s.profile)
             }))
         }
@@ -526,15 +552,14 @@ impl Stroke {
             to,
             path,
             profile,
-            finger_profile: None,
+            lead: false,
             fingers,
         }
     }
 
-    /// The stroke with its handshape changing by `profile` instead of the stroke's own.
-    pub fn with_fingers(mut self, profile: Profile) -> Self {
-        self.finger_profile = Some(profile);
-        self
+    /// Whether the stroke takes the wrist somewhere else (more than a centimetre).
+    fn travels(&self) -> bool {
+        (self.to.wrist - self.from.wrist).length_squared() > 1e-4
     }
 
     /// Whether the stroke leaves the fingers as it starts with them: it keeps its handshape and
@@ -588,7 +613,13 @@ impl Stroke {
                 // differs from them by rounding only).
                 FingerChange::Keep => out.fingers.extend_from_slice(&self.from.fingers),
                 FingerChange::Blend(delta) => {
-                    let s = self.finger_profile.map_or(s, |p| p.at(u));
+                    // A handshape changing on the way leads the wrist; one changing in place
+                    // keeps the move's profile (measured on `temple`, `welcome`, `quote`).
+                    let s = if self.lead || self.travels() {
+                        self.profile.fingers().at(u)
+                    } else {
+                        s
+                    };
                     out.fingers.extend(
                         self.from
                             .fingers

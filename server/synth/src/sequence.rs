@@ -595,25 +595,14 @@ fn plan_manual(
             crate::timing::STEP_FPS,
             crate::timing::MAX_STEP,
         );
-        // The fingers take the first handshape well ahead of the wrist (measured on every
-        // sign of the corpus, `about` and `see` alike: 58 % of the change in the first frame
-        // of a lax transition, 26 % in a targetted one, where the wrist has gone 4 %).
-        let finger_profile = if has_motion {
-            Profile::LaxFingers
-        } else {
-            Profile::TargettedFingers
-        };
-        items[h].push(Item::Stroke(
-            Stroke::new(
-                start,
-                t_motion,
-                prev[h].clone(),
-                target.clone(),
-                Path::Line,
-                profile,
-            )
-            .with_fingers(finger_profile),
-        ));
+        items[h].push(Item::Stroke(Stroke::new(
+            start,
+            t_motion,
+            prev[h].clone(),
+            target.clone(),
+            Path::Line,
+            profile,
+        )));
         if h == 1 && !nd_active {
             continue;
         }

@@ -208,6 +208,18 @@ impl Profile {
         tabled(table, u)
     }
 
+    /// How the handshape changes in a move of this profile: well ahead of the wrist in a
+    /// targetted or lax one (measured on every sign of the corpus, `about` and `see` alike:
+    /// 58 % of the change in the first frame of a lax transition, 26 % in a targetted one,
+    /// where the wrist has gone 4 %; and on `coolie`'s posture change), as the wrist otherwise.
+    pub fn fingers(self) -> Profile {
+        match self.table() {
+            Some(t) if *t == TARGETTED => Profile::TargettedFingers,
+            Some(t) if *t == LAX => Profile::LaxFingers,
+            _ => self,
+        }
+    }
+
     /// The table a tabulated profile follows.
     fn table(self) -> Option<&'static [f32; 11]> {
         match self {

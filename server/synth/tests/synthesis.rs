@@ -848,3 +848,39 @@ fn the_first_handshape_is_taken_well_ahead_of_the_wrist() {
         );
     }
 }
+
+#[test]
+fn a_handshape_changing_on_the_way_leads_the_wrist_and_one_in_place_does_not() {
+    use signcast_synth::motion::{Item, Path, Stroke};
+    use signcast_synth::posture::HandPose;
+    use signcast_synth::timing::Profile;
+    let pose = |x: f32, bend: f32| HandPose {
+        wrist: Vec3::new(x, 0.0, 0.3),
+        rot: Quat::IDENTITY,
+        fingers: vec![Quat::from_rotation_z(bend); 3],
+    };
+    let stroke = |to_x: f32, bend: f32| {
+        Item::Stroke(Stroke::new(
+            0.0,
+            1.0,
+            pose(0.0, 0.0),
+            pose(to_x, bend),
+            Path::Line,
+            Profile::Targetted,
+        ))
+    };
+    // The share of the handshape change made a quarter of the way into the item.
+    let shaped = |item: &Item| item.eval(0.25).fingers[0].angle_between(Quat::IDENTITY) / 1.2;
+    let in_place = shaped(&stroke(0.0, 1.2));
+    let on_the_way = shaped(&stroke(0.2, 1.2));
+    let beside_a_move = shaped(&Item::par(
+        0.0,
+        1.0,
+        pose(0.0, 0.0),
+        vec![vec![stroke(0.0, 1.2)], vec![stroke(0.2, 0.0)]],
+    ));
+    assert!(
+        in_place < 0.15 && on_the_way > 0.4 && beside_a_move > 0.4,
+        "after a quarter: {in_place} in place, {on_the_way} on the way, {beside_a_move} beside a move"
+    );
+}
