@@ -726,10 +726,6 @@ fn size_change(change: Option<signcast_sigml::document::IncrDecr>, size: Option<
     }
 }
 
-/// Where a posture change without a new location turns the hand about: 0 the wrist, 1 the palm
-/// centre.
-const POSTURE_PIVOT: f32 = 0.0;
-
 /// Geometry factors of `gesturegeometry` (COMMON's values by default).
 #[derive(Debug, Clone, Copy)]
 pub struct Geometry {
@@ -789,6 +785,9 @@ pub struct Planner<'a> {
     /// How the hands of a two-handed sign began: what a later hand constellation with neither
     /// sites nor a location brings them back to (`None`: it leaves the hands where they are).
     pub rejoin: Option<Rejoin>,
+    /// The hand plans a part of a parallel group beside a movement: a posture change without
+    /// a location there keeps the palm centre in place, not the wrist.
+    pub beside_movement: bool,
 }
 
 /// The hands' first relation in a two-handed sign, to which a later bare hand constellation
@@ -838,6 +837,7 @@ impl<'a> Planner<'a> {
             both: false,
             mirror_config: false,
             rejoin: None,
+            beside_movement: false,
         }
     }
 }
@@ -1063,6 +1063,10 @@ impl Planner<'_> {
                 // movement (measured on `carrom`: the hands move in but stay apart).
                 let inner = Planner {
                     rejoin: None,
+                    beside_movement: self.beside_movement
+                        || ms
+                            .iter()
+                            .any(|c| !matches!(c.kind, MotionKind::Target { .. })),
                     ..self.clone_ref()
                 };
                 let start = st.pose.clone();
@@ -1378,13 +1382,16 @@ impl Planner<'_> {
                         }
                         w
                     }
-                    None => {
-                        // Between keeping the wrist (0) and keeping the palm centre (1), by POSTURE_PIVOT.
+                    // A posture change on its own turns the hand about the wrist; beside a
+                    // movement it keeps the palm centre where it was (measured: `cucumber`,
+                    // `silver`, `engine` and `carrom` 3 cm closer, 31 of 34 such signs closer;
+                    // keeping the palm on its own made `velvet`, `weaver` and `tie` 3-5 cm worse).
+                    None if self.beside_movement => {
                         let palm_before = self.palm_world(&inner_end);
                         let palm_after = self.palm_at(inner_end.wrist, rot, &fingers);
-                        let keep_palm = palm_before - (palm_after - inner_end.wrist);
-                        inner_end.wrist.lerp(keep_palm, POSTURE_PIVOT)
+                        palm_before - (palm_after - inner_end.wrist)
                     }
+                    None => inner_end.wrist,
                 };
                 let fix = HandPose {
                     wrist: start.wrist + (target_wrist - inner_end.wrist),
@@ -1446,6 +1453,7 @@ impl Planner<'_> {
             both: self.both,
             mirror_config: self.mirror_config,
             rejoin: self.rejoin.clone(),
+            beside_movement: self.beside_movement,
         }
     }
 

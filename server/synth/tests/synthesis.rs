@@ -884,3 +884,38 @@ fn a_handshape_changing_on_the_way_leads_the_wrist_and_one_in_place_does_not() {
         "after a quarter: {in_place} in place, {on_the_way} on the way, {beside_a_move} beside a move"
     );
 }
+
+#[test]
+fn a_posture_change_beside_a_movement_keeps_the_palm_centre_alone_the_wrist() {
+    let rig = rig();
+    let start = r#"><handconfig handshape="flat" extfidir="u" palmor="l"/>
+        <location_bodyarm location="chest"/>"#;
+    let turn = r#"<tgt_motion><changeposture/><handconfig extfidir="l" palmor="d"/></tgt_motion>"#;
+    let moved = site_at_end(
+        &rig,
+        &format!(r#"{start}<directedmotion direction="r"/>"#),
+        "H-RP",
+    );
+    let beside =
+        format!(r#"{start}<par_motion>{turn}<directedmotion direction="r"/></par_motion>"#);
+    let palm = site_at_end(&rig, &beside, "H-RP");
+    // Turning the fingers from up to across beside the move leaves the palm centre where the
+    // move alone takes it (keeping the wrist would drop it by half a hand).
+    assert!(
+        (palm - moved).length() < 0.01,
+        "the turned hand's palm centre ends at {palm}, the unturned one's at {moved}"
+    );
+    // On its own the same change turns the hand about the wrist.
+    let wrist = |manual: &str| {
+        let sigml = format!(
+            r#"<sigml><hamgestural_sign gloss="T"><sign_manual {manual}</sign_manual></hamgestural_sign></sigml>"#
+        );
+        let s = synthesize_checked(&rig, sigml.as_bytes());
+        wrist_at(&rig, &s.clip, s.clip.signs[0].end)
+    };
+    let (still, turned) = (wrist(start), wrist(&format!("{start}{turn}")));
+    assert!(
+        (still - turned).length() < 0.01,
+        "the wrist turning on its own ends at {turned}, before at {still}"
+    );
+}
