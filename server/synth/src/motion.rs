@@ -181,12 +181,13 @@ pub enum Item {
         /// once, not compared joint by joint at every key).
         keeps_fingers: Vec<bool>,
     },
-    /// Contiguous items played backwards over the same span (the other hand of an
+    /// Contiguous items played over `t0..t1`, backwards or not (the other hand of an
     /// out-of-phase sign, sigml.md §3.1 `outofphase`).
-    Reversed {
+    Replayed {
         t0: f32,
         t1: f32,
         items: Vec<Item>,
+        backwards: bool,
     },
 }
 
@@ -218,7 +219,7 @@ impl Item {
         match self {
             Item::Stroke(s) => s.lead = true,
             Item::Par { parts, .. } => parts.iter_mut().flatten().for_each(Item::lead_fingers),
-            Item::Reversed { items, .. } => items.iter_mut().for_each(Item::lead_fingers),
+            Item::Replayed { items, .. } => items.iter_mut().for_each(Item::lead_fingers),
         }
     }
 
@@ -227,21 +228,21 @@ impl Item {
         match self {
             Item::Stroke(s) => s.travels(),
             Item::Par { parts, .. } => parts.iter().flatten().any(Item::travels),
-            Item::Reversed { items, .. } => items.iter().any(Item::travels),
+            Item::Replayed { items, .. } => items.iter().any(Item::travels),
         }
     }
 
     pub fn start(&self) -> f32 {
         match self {
             Item::Stroke(s) => s.t0,
-            Item::Par { t0, .. } | Item::Reversed { t0, .. } => *t0,
+            Item::Par { t0, .. } | Item::Replayed { t0, .. } => *t0,
         }
     }
 
     pub fn end(&self) -> f32 {
         match self {
             Item::Stroke(s) => s.t1,
-            Item::Par { t1, .. } | Item::Reversed { t1, .. } => *t1,
+            Item::Par { t1, .. } | Item::Replayed { t1, .. } => *t1,
         }
     }
 
@@ -262,7 +263,7 @@ impl Item {
         match self {
             Item::Stroke(s) => s.keeps_fingers(),
             Item::Par { keeps_fingers, .. } => keeps_fingers.iter().all(|&k| k),
-            Item::Reversed { .. } => false,
+            Item::Replayed { .. } => false,
         }
     }
 
@@ -275,7 +276,7 @@ impl Item {
                     && s.from.wrist == s.to.wrist
                     && s.from.rot == s.to.rot
             }
-            Item::Par { .. } | Item::Reversed { .. } => false,
+            Item::Par { .. } | Item::Replayed { .. } => false,
         }
     }
 
@@ -285,9 +286,14 @@ impl Item {
     fn eval_in(&self, t: f32, out: &mut HandPose, pool: &mut Vec<HandPose>, fingers: bool) {
         match self {
             Item::Stroke(s) => s.eval_in(t, out, fingers),
-            Item::Reversed { t0, t1, items } => match (items.first(), items.last()) {
+            Item::Replayed {
+                t0,
+                t1,
+                items,
+                backwards,
+            } => match (items.first(), items.last()) {
                 (Some(first), Some(last)) => {
-                    // The items' own span, played backwards over [t0, t1].
+                    // The items' own span, played over [t0, t1].
                     let (a, b) = (first.start(), last.end());
                     let u = if *t1 > *t0 + 1e-6 {
                         ((t - *t0) / (*t1 - *t0)).clamp(0.0, 1.0)
@@ -295,7 +301,8 @@ impl Item {
                         1.0
                     };
                     // `items` is not empty, so no pose before it is needed.
-                    eval_items_in(items, b - u * (b - a), None, out, pool, fingers);
+                    let u = if *backwards { 1.0 - u } else { u };
+                    eval_items_in(items, a + u * (b - a), None, out, pool, fingers);
                 }
                 _ => {
                     out.wrist = Vec3::ZERO;
@@ -400,7 +407,7 @@ fn keep_part(item: &Item, start: &HandPose, fingers: bool) -> Option<Item> {
 fn keeps_fingers(items: &[Item], fingers: &[Quat]) -> bool {
     items.iter().all(|it| match it {
         Item::Stroke(s) => s.keeps_fingers() && s.from.fingers == fingers,
-        Item::Par { .. } | Item::Reversed { .. } => false,
+        Item::Par { .. } | Item::Replayed { .. } => false,
     })
 }
 
@@ -2100,9 +2107,34 @@ fn scale_items(items: &mut [Item], origin: Vec3, k: f32) {
                     scale_items(part, origin, k);
                 }
             }
-            Item::Reversed { items, .. } => scale_items(items, origin, k),
+            Item::Replayed { items, .. } => scale_items(items, origin, k),
         }
     }
+}
+
+/// Turns every plain circle of `items` half a turn on about its centre (the other hand of an
+/// out-of-phase sign); whether there was one.
+pub(crate) fn turn_circles_half(items: &mut [Item]) -> bool {
+    let mut turned = false;
+    for it in items {
+        match it {
+            Item::Stroke(s) => {
+                if let Path::Circle { centre, axis, .. } = s.path {
+                    let half = Quat::from_axis_angle(axis, PI);
+                    s.from.wrist = centre + half * (s.from.wrist - centre);
+                    s.to.wrist = centre + half * (s.to.wrist - centre);
+                    turned = true;
+                }
+            }
+            Item::Par { parts, .. } => {
+                for part in parts {
+                    turned |= turn_circles_half(part);
+                }
+            }
+            Item::Replayed { items, .. } => turned |= turn_circles_half(items),
+        }
+    }
+    turned
 }
 
 /// Motions that end where they began (whole circles, oscillations) need no return stroke.
@@ -2315,10 +2347,11 @@ mod tests {
                     Path::Line,
                 )]],
             ),
-            Item::Reversed {
+            Item::Replayed {
                 t0: 1.3,
                 t1: 1.5,
                 items: vec![stroke(1.3, 1.5, &c, &a, Path::Line)],
+                backwards: true,
             },
             stroke(1.5, 1.7, &a, &a, Path::Line),
         ];

@@ -625,26 +625,33 @@ fn plan_manual(
             if out_of_phase && !stays_in_phase(mo) {
                 // Out of phase: the other hand performs each motion backwards, from its end
                 // to its start (measured on `climb`: the hands cross, one going up while the
-                // other comes down).
+                // other comes down), but a circle the same way round, half a turn on
+                // (measured on `sign` and `about`: the hands are on opposite sides of their
+                // circles throughout).
                 let t_start = t;
                 let mut part = Vec::new();
                 p.plan(mo, &mut state, &mut t, &mut part);
                 ends_last = false;
                 if t > t_start + 1e-4 && !part.is_empty() {
-                    let reversed = Item::Reversed {
+                    let backwards = !motion::turn_circles_half(&mut part);
+                    let replayed = Item::Replayed {
                         t0: t_start,
                         t1: t,
                         items: part,
+                        backwards,
                     };
                     // Animgen jumps to where the backwards motion begins; a quick move
-                    // there instead, taken from the start of the motion's time.
+                    // there instead, taken from the start of the motion's time. A first
+                    // backwards motion is reached by the way in, a first circle only from
+                    // where it starts in phase (measured on `sign`: the hands come in side by
+                    // side, then one jumps across its circle).
                     let here = motion::end_pose(&items[h], &target_kept);
-                    let begin = reversed.eval(t_start);
+                    let begin = replayed.eval(t_start);
                     let jump = (begin.wrist - here.wrist).length();
                     let d =
                         crate::timing::min_duration(jump, Profile::Smooth).min(0.5 * (t - t_start));
-                    if items[h].len() > 1 && jump > 0.01 {
-                        let Item::Reversed { items: part, .. } = reversed else {
+                    if (items[h].len() > 1 || !backwards) && jump > 0.01 {
+                        let Item::Replayed { items: part, .. } = replayed else {
                             continue;
                         };
                         items[h].push(Item::Stroke(Stroke::new(
@@ -655,13 +662,14 @@ fn plan_manual(
                             Path::Line,
                             Profile::Smooth,
                         )));
-                        items[h].push(Item::Reversed {
+                        items[h].push(Item::Replayed {
                             t0: t_start + d,
                             t1: t,
                             items: part,
+                            backwards,
                         });
                     } else {
-                        items[h].push(reversed);
+                        items[h].push(replayed);
                     }
                 } else {
                     items[h].extend(part);
@@ -671,12 +679,12 @@ fn plan_manual(
                 // in phase, the end of the motions before it: the backwards motion ends early
                 // for a quick move there (measured on `climbdown`: the other hand comes down
                 // to the dominant hand's height before the posture change).
-                let after_reversed = matches!(items[h].last(), Some(Item::Reversed { .. }));
+                let after_reversed = matches!(items[h].last(), Some(Item::Replayed { .. }));
                 let here = after_reversed.then(|| motion::end_pose(&items[h], &target_kept));
                 let jump = here
                     .as_ref()
                     .map_or(0.0, |p| (state.pose.wrist - p.wrist).length());
-                if let (Some(here), Some(Item::Reversed { t0, t1, .. })) =
+                if let (Some(here), Some(Item::Replayed { t0, t1, .. })) =
                     (here, items[h].last_mut())
                     && jump > 0.01
                 {
@@ -765,10 +773,10 @@ fn has_target(ms: &[signcast_sigml::document::Motion]) -> bool {
     })
 }
 
-/// Which motions the other hand of an out-of-phase sign performs backwards: waves, zigzags
-/// and circles, repeated or as the motion of a target (measured: `climb`, `olympics`, `sign`,
-/// `about`); straight moves, sequences and repeated straight moves stay in phase (`olympics`,
-/// `criticize`, `confuse`).
+/// Which motions the other hand of an out-of-phase sign performs backwards (waves, zigzags) or
+/// half a turn on (circles), repeated or as the motion of a target (measured: `climb`,
+/// `olympics`, `sign`, `about`); straight moves, sequences and repeated straight moves stay
+/// in phase (`olympics`, `criticize`, `confuse`).
 fn stays_in_phase(m: &signcast_sigml::document::Motion) -> bool {
     use signcast_sigml::document::MotionKind as K;
     match &m.kind {

@@ -919,3 +919,37 @@ fn a_posture_change_beside_a_movement_keeps_the_palm_centre_alone_the_wrist() {
         "the wrist turning on its own ends at {turned}, before at {still}"
     );
 }
+
+/// How far in front of the other the dominant wrist is when it is furthest forward, in a left/
+/// right symmetric, out-of-phase sign with `motions` from the chest.
+fn out_of_phase_lead(rig: &Rig, motions: &str) -> f32 {
+    let sigml = format!(
+        r#"<sigml><hamgestural_sign gloss="T">
+      <sign_manual both_hands="true" lr_symm="true" outofphase="true">
+        <handconfig handshape="flat" extfidir="o" palmor="l"/>
+        <location_bodyarm location="chest"/>{motions}
+      </sign_manual></hamgestural_sign></sigml>"#
+    );
+    let s = synthesize_checked(rig, sigml.as_bytes());
+    let span = &s.clip.signs[0];
+    let mut front = (f32::MIN, 0.0);
+    let mut t = span.start;
+    while t < span.end {
+        let w = rig.sk.world(&s.clip.sample(t).rotations);
+        let (d, n) = (w.pos[rig.sk.arms[0].wrist], w.pos[rig.sk.arms[1].wrist]);
+        if d.z > front.0 {
+            front = (d.z, d.z - n.z);
+        }
+        t += 0.01;
+    }
+    front.1
+}
+
+#[test]
+fn out_of_phase_hands_circle_half_a_turn_apart() {
+    let rig = rig();
+    // A circle about the left/right axis: when the dominant hand is at its far side the other
+    // is at its near side, a diameter behind (backwards it would be level with it).
+    let lead = out_of_phase_lead(&rig, r#"<circularmotion axis="l"/>"#);
+    assert!(lead > 0.1, "the dominant wrist leads by {lead:.3} m");
+}
