@@ -784,6 +784,9 @@ fn stays_in_phase(m: &signcast_sigml::document::Motion) -> bool {
         K::Circular(_) => false,
         K::Repeat { motion, .. } => !matches!(motion.kind, K::Circular(_)),
         K::Target { motion, .. } => stays_in_phase(motion),
+        // A parallel group with a circle in it goes half a turn on with it (measured on
+        // `engine`: the other hand's circle beside a posture change, 5.8 -> 4.8 cm).
+        K::Par(ms) => ms.iter().all(stays_in_phase),
         _ => true,
     }
 }

@@ -953,3 +953,14 @@ fn out_of_phase_hands_circle_half_a_turn_apart() {
     let lead = out_of_phase_lead(&rig, r#"<circularmotion axis="l"/>"#);
     assert!(lead > 0.1, "the dominant wrist leads by {lead:.3} m");
 }
+
+#[test]
+fn out_of_phase_hands_circle_half_a_turn_apart_beside_a_posture_change() {
+    let rig = rig();
+    let lead = out_of_phase_lead(
+        &rig,
+        r#"<par_motion><circularmotion axis="l"/>
+          <tgt_motion><changeposture/><handconfig handshape="fist"/></tgt_motion></par_motion>"#,
+    );
+    assert!(lead > 0.1, "the dominant wrist leads by {lead:.3} m");
+}
