@@ -1088,10 +1088,34 @@ impl Planner<'_> {
                 let straight = |c: &Motion| matches!(c.kind, MotionKind::Directed(_));
                 let beside_straight = ms.iter().any(straight);
                 let beside_circle = ms.iter().any(|c| matches!(c.kind, MotionKind::Circular(_)));
-                for c in ms {
+                // Of parts that each take the hand to a location, the last one places it; the
+                // ones before only change the posture (measured on `clinic`: the hands go down
+                // to the stomach, not also up to the shoulders).
+                let located = |c: &Motion| {
+                    matches!(
+                        c.kind,
+                        MotionKind::Target {
+                            location: Some(_),
+                            ..
+                        }
+                    )
+                };
+                let last_located = ms.iter().rposition(located);
+                for (i, c) in ms.iter().enumerate() {
                     if placed && straight(c) {
                         continue;
                     }
+                    let unplaced;
+                    let c = if last_located.is_some_and(|last| i < last) && located(c) {
+                        let mut m = c.clone();
+                        if let MotionKind::Target { location, .. } = &mut m.kind {
+                            *location = None;
+                        }
+                        unplaced = m;
+                        &unplaced
+                    } else {
+                        c
+                    };
                     let (sub, items) = if !self.places(c) {
                         inner.plan_on_copy(c, st, t0)
                     } else if beside_straight {

@@ -964,3 +964,30 @@ fn out_of_phase_hands_circle_half_a_turn_apart_beside_a_posture_change() {
     );
     assert!(lead > 0.1, "the dominant wrist leads by {lead:.3} m");
 }
+
+#[test]
+fn of_parallel_targets_at_locations_the_last_places_the_hand() {
+    let rig = rig();
+    let manual = |first: &str| {
+        format!(
+            r#"><handconfig handshape="flat" extfidir="u" palmor="l"/>
+        <location_bodyarm location="chest"/>
+        <par_motion>
+          <tgt_motion><changeposture/><handconfig handshape="fist"/>{first}</tgt_motion>
+          <tgt_motion><directedmotion direction="d"/><location_bodyarm location="chest"/></tgt_motion>
+        </par_motion>"#
+        )
+    };
+    let both = site_at_end(
+        &rig,
+        &manual(r#"<location_bodyarm location="chin"/>"#),
+        "H-RP",
+    );
+    let last = site_at_end(&rig, &manual(""), "H-RP");
+    // The hand ends at the chest as if the first target had no location, not moved up to
+    // the chin as well.
+    assert!(
+        (both - last).length() < 0.01,
+        "the palm centre ends at {both}, with only the last location at {last}"
+    );
+}
