@@ -1585,7 +1585,11 @@ impl Planner<'_> {
             } else {
                 code
             };
-            let bend = perpendicular(along, orientation::compass(along) * code);
+            // Moving in, Animgen's arc bows to the same side of the signer as moving out
+            // (measured on `achakan` and `karate`: an arc "l" moving in bows to the signer's
+            // left); the compass of `i` would turn it half about the vertical.
+            let frame = Vec3::new(along.x, along.y, along.z.abs());
+            let bend = perpendicular(along, orientation::compass(frame) * code);
             let sagitta = len * 0.5 * (angle / 4.0_f32).tan();
             return Path::Arc {
                 bulge: bend * sagitta,

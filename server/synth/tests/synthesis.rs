@@ -991,3 +991,29 @@ fn of_parallel_targets_at_locations_the_last_places_the_hand() {
         "the palm centre ends at {both}, with only the last location at {last}"
     );
 }
+
+#[test]
+fn an_arc_moving_in_bows_to_the_same_side_as_moving_out() {
+    let rig = rig();
+    let sigml = br#"<sigml><hamgestural_sign gloss="T"><sign_manual>
+        <handconfig handshape="flat" extfidir="o" palmor="d"/>
+        <location_bodyarm location="chest"/>
+        <directedmotion direction="i" curve="l"/>
+      </sign_manual></hamgestural_sign></sigml>"#;
+    let s = synthesize_checked(&rig, sigml);
+    let span = &s.clip.signs[0];
+    let end = wrist_at(&rig, &s.clip, span.end);
+    // The approach from rest comes from the right; only the arc's bow takes the wrist further
+    // left than where it ends.
+    let mut left = f32::MIN;
+    let mut t = span.start;
+    while t < span.end {
+        left = left.max(wrist_at(&rig, &s.clip, t).x);
+        t += 0.01;
+    }
+    assert!(
+        left - end.x > 0.01,
+        "moving in with an arc to the left the wrist goes {:.3} m left of its end",
+        left - end.x
+    );
+}
