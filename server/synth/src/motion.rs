@@ -1403,10 +1403,16 @@ impl Planner<'_> {
                             && target.hand_point == HandPoint::Palm
                         {
                             // Both hands at a central site in front of the body: either side
-                            // of the middle, as for a sign's first location.
+                            // of the middle, as for a sign's first location, but no further
+                            // apart than they come from (measured on `uniform`: from touching
+                            // the shoulders the hands move straight down to the stomach; also
+                            // `coolie`, `calm-down`).
+                            let toward = self.toward_middle();
+                            let now = -toward * start.wrist.x
+                                - self.reach_along(start.rot, &start.fingers, Vec3::X * toward);
                             w.x = self.beside_middle_x(
                                 0.0,
-                                location::central_gap(b.contact),
+                                location::central_gap(b.contact).min(now.max(0.0)),
                                 rot,
                                 &fingers,
                             );
@@ -1929,15 +1935,20 @@ impl Planner<'_> {
             .fold(0.0_f32, f32::max)
     }
 
+    /// The sign of x from this hand's own side towards the middle (+1 for the dominant hand).
+    fn toward_middle(&self) -> f32 {
+        if self.hand == Hand::Dominant {
+            1.0
+        } else {
+            -1.0
+        }
+    }
+
     /// The wrist's x that stands this hand on its own side of `middle` (the dominant hand to
     /// the avatar's right) with its nearest point `half_gap` from it: one of a pair of hands
     /// side by side.
     pub fn beside_middle_x(&self, middle: f32, half_gap: f32, rot: Quat, fingers: &[Quat]) -> f32 {
-        let toward = if self.hand == Hand::Dominant {
-            1.0
-        } else {
-            -1.0
-        };
+        let toward = self.toward_middle();
         middle - toward * (half_gap + self.reach_along(rot, fingers, Vec3::X * toward))
     }
 

@@ -1017,3 +1017,35 @@ fn an_arc_moving_in_bows_to_the_same_side_as_moving_out() {
         left - end.x
     );
 }
+
+#[test]
+fn both_hands_moving_to_a_central_site_come_no_further_apart() {
+    let rig = rig();
+    let sigml = br#"<sigml><hamgestural_sign gloss="T"><sign_manual both_hands="true">
+        <handconfig handshape="finger2345" thumbpos="out" extfidir="u" palmor="u"/>
+        <location_bodyarm location="shoulders" contact="touch"/>
+        <tgt_motion>
+          <directedmotion direction="d"/>
+          <location_bodyarm location="stomach"/>
+        </tgt_motion>
+      </sign_manual></hamgestural_sign></sigml>"#;
+    let s = synthesize_checked(&rig, sigml);
+    let span = &s.clip.signs[0];
+    // At the shoulders the wrist is at its highest.
+    let mut top = wrist_at(&rig, &s.clip, span.start);
+    let mut t = span.start;
+    while t < span.end {
+        let p = wrist_at(&rig, &s.clip, t);
+        if p.y > top.y {
+            top = p;
+        }
+        t += 0.01;
+    }
+    let end = wrist_at(&rig, &s.clip, span.end);
+    assert!(
+        (end.x - top.x).abs() < 0.01,
+        "touching the shoulders the wrist is at x {:.3}, in front of the stomach at {:.3}",
+        top.x,
+        end.x
+    );
+}
