@@ -1397,6 +1397,24 @@ impl Planner<'_> {
                         let mut w = self.wrist_for(&target, rot, &fingers, &cfg);
                         if let Some((home, gap)) = side_by_side {
                             w.x = self.beside_middle_x(home.x, gap * 0.5, rot, &fingers);
+                        } else if let Some(Location::Constellation(c)) = location
+                            && let (None, Some(b)) = (&c.sites, &c.location)
+                            && self.both
+                            && self.rejoin.is_some()
+                        {
+                            // A constellation at a location without sites: the hands side by
+                            // side there, as for a sign's first one, not both palms on its
+                            // point (measured on `factory`, `announce`, `farmer`, `organise`,
+                            // `cricket`). Inside a parallel group (no rejoin) the place is the
+                            // group's: `clinic` keeps its wrist on the palm.
+                            let middle =
+                                location::constellation_point(self.sk, self.rest, self.space, b);
+                            w.x = self.beside_middle_x(
+                                middle.x,
+                                location::side_by_side_gap(c.contact) * 0.5,
+                                rot,
+                                &fingers,
+                            );
                         } else if let Some(Location::BodyArm(b)) = location
                             && self.both
                             && b.side.is_none()

@@ -1049,3 +1049,29 @@ fn both_hands_moving_to_a_central_site_come_no_further_apart() {
         end.x
     );
 }
+
+#[test]
+fn a_later_constellation_at_a_location_puts_the_hands_side_by_side() {
+    let rig = rig();
+    let sigml = br#"<sigml><hamgestural_sign gloss="T">
+      <sign_manual both_hands="true" lr_symm="true">
+        <handconfig handshape="flat" extfidir="o" palmor="d"/>
+        <location_bodyarm location="stomach"/>
+        <tgt_motion>
+          <directedmotion direction="u"/>
+          <handconstellation contact="touch"><location_bodyarm location="chest"/></handconstellation>
+        </tgt_motion>
+      </sign_manual></hamgestural_sign></sigml>"#;
+    let s = synthesize_checked(&rig, sigml);
+    let span = &s.clip.signs[0];
+    let w = rig.sk.world(&s.clip.sample(span.end).rotations);
+    let (d, n) = (w.pos[rig.sk.arms[0].wrist], w.pos[rig.sk.arms[1].wrist]);
+    // Each wrist a hand's half width off the middle on its own side, not both palms on the
+    // chest's point.
+    assert!(
+        d.x < -0.03 && n.x > 0.03,
+        "the dominant wrist ends at x {:.3}, the other at {:.3}",
+        d.x,
+        n.x
+    );
+}
