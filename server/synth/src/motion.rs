@@ -136,6 +136,9 @@ pub struct Stroke {
     lead: bool,
     /// What the fingers do, known once rather than compared joint by joint at every key.
     fingers: FingerChange,
+    /// The hand's neutral orientation and tie lean when it turns as Animgen's does
+    /// ([`Item::turn_from`]); without them the hand turns the short way.
+    turn_ref: Option<(Quat, Vec3)>,
 }
 
 /// How a stroke's fingers go from `from` to `to`.
@@ -220,6 +223,26 @@ impl Item {
             Item::Stroke(s) => s.lead = true,
             Item::Par { parts, .. } => parts.iter_mut().flatten().for_each(Item::lead_fingers),
             Item::Replayed { items, .. } => items.iter_mut().for_each(Item::lead_fingers),
+        }
+    }
+
+    /// Makes every stroke of the item turn the hand as Animgen does, seen from `neutral` (the
+    /// hand's orientation with the fingers out and the thumb up): each end orientation is the
+    /// rotation from `neutral` of at most half a turn, and the hand turns from one to the other
+    /// without choosing the short way; `lean` settles the ties ([`seen_from`]). Measured on the
+    /// corpus's approaches from rest: of the 241 that turn the hand by 100° or more, this gives
+    /// the way of every one (`deaf`'s 172° and `hill`'s 154° the long way); and within signs
+    /// (`any`, `us`, `almirah`, `cobbler` turn the long way).
+    pub fn turn_from(&mut self, neutral: Quat, lean: Vec3) {
+        match self {
+            Item::Stroke(s) => s.turn_ref = Some((neutral, lean)),
+            Item::Par { parts, .. } => parts
+                .iter_mut()
+                .flatten()
+                .for_each(|i| i.turn_from(neutral, lean)),
+            Item::Replayed { items, .. } => {
+                items.iter_mut().for_each(|i| i.turn_from(neutral, lean))
+            }
         }
     }
 
@@ -561,6 +584,7 @@ impl Stroke {
             profile,
             lead: false,
             fingers,
+            turn_ref: None,
         }
     }
 
@@ -611,7 +635,14 @@ impl Stroke {
         let mut rot = if self.from.rot == self.to.rot {
             self.from.rot.normalize()
         } else {
-            nlerp(self.from.rot, self.to.rot, s)
+            match self.turn_ref {
+                Some((neutral, lean)) => {
+                    let a = seen_from(self.from.rot, neutral, lean);
+                    let b = seen_from(self.to.rot, neutral, lean);
+                    blend_as_seen(a, b, s)
+                }
+                None => nlerp(self.from.rot, self.to.rot, s),
+            }
         };
         if fingers {
             out.fingers.clear();
@@ -702,6 +733,35 @@ fn nlerp(a: Quat, b: Quat, s: f32) -> Quat {
     let b = if a.dot(b) < 0.0 { -b } else { b };
     a.lerp(b, s).normalize()
 }
+
+/// The blend of `a` and `b` as they are, the long way when their dot product is negative
+/// (`Quat::lerp` would take the short way).
+fn blend_as_seen(a: Quat, b: Quat, s: f32) -> Quat {
+    let q = a * (1.0 - s) + b * s;
+    if q.length_squared() > 1e-6 {
+        q.normalize()
+    } else {
+        nlerp(a, b, s)
+    }
+}
+
+/// `q` or `-q`, whichever is the rotation from `neutral` of at most half a turn. An orientation
+/// within [`HALF_TURN_TIE`] of half a turn (every one with the fingers pointing in) is taken
+/// about the axis that leans along `lean` (measured on the near ties of Animgen's frames:
+/// `hungry`, `clown`, `cover`, `everyday`, `past`, `cobbler`'s hands, `hill`, `english`).
+fn seen_from(q: Quat, neutral: Quat, lean: Vec3) -> Quat {
+    let d = q.dot(neutral);
+    let flip = if d.abs() < HALF_TURN_TIE {
+        (q * neutral.conjugate()).xyz().dot(lean) < 0.0
+    } else {
+        d < 0.0
+    };
+    if flip { -q } else { q }
+}
+
+/// How close to half a turn from the neutral orientation (as the cosine of half the angle,
+/// about 2°) an orientation is a tie between the two ways of seeing it.
+const HALF_TURN_TIE: f32 = 0.02;
 
 /// A to-and-fro angle: `amp1` one way, `amp2` (negative) the other, `cycles` times, easing in
 /// and out over the first and last quarter cycle.

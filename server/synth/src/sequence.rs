@@ -77,6 +77,10 @@ pub fn plan_sign(
         ends = Some(plan.end_pose);
         t = plan.end;
     }
+    for (items, hand) in out.iter_mut().zip([Hand::Dominant, Hand::Nondominant]) {
+        let (neutral, lean) = neutral_rotation(rig, hand);
+        items.iter_mut().for_each(|i| i.turn_from(neutral, lean));
+    }
     let [a, b] = out;
     Ok((a, b, ends.unwrap_or_else(|| poses.clone()), t))
 }
@@ -836,6 +840,22 @@ fn other_arm_site(rig: &Rig, b: &BodyLocation, pose: &HandPose) -> Option<Vec3> 
     .set(arm, &mut local);
     let world = sk.world(&local);
     location::with_side(name, Hand::Nondominant, |n| sk.site_world(&world, n))
+}
+
+/// The hand's neutral orientation, from which its turns are seen ([`Item::turn_from`]): the
+/// fingers out, the palm facing the body's middle (the thumb up); and the way the axis of a
+/// half turn from it leans: up, else forwards, mirrored for the other hand (an axis mirrors
+/// as (x, −y, −z)).
+fn neutral_rotation(rig: &Rig, hand: Hand) -> (Quat, Vec3) {
+    let (middle, lean) = match hand {
+        Hand::Dominant => (Vec3::X, Vec3::new(0.0, 1.0, 0.1)),
+        Hand::Nondominant => (Vec3::NEG_X, Vec3::new(0.0, -1.0, -0.1)),
+    };
+    let palm_local = rig.sk.arms[hand.index()].palm_local;
+    (
+        crate::orientation::hand_rotation(Vec3::Z, middle, palm_local),
+        lean,
+    )
 }
 
 /// The rest posture from config's `<waitgesture>`: its hand configuration and location read

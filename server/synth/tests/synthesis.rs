@@ -1075,3 +1075,39 @@ fn a_later_constellation_at_a_location_puts_the_hands_side_by_side() {
         n.x
     );
 }
+
+/// The least forward component of the dominant fingers' direction after the first third of
+/// the sign (the change of orientation, not the approach from rest).
+fn fingers_least_forward(rig: &Rig, sigml: &str) -> f32 {
+    let s = synthesize_checked(rig, sigml.as_bytes());
+    let d = s.clip.duration;
+    (10..=30)
+        .map(|i| {
+            let pose = s.clip.sample(d * i as f32 / 30.0);
+            let w = rig.sk.world(&pose.rotations);
+            (w.rot[rig.sk.arms[0].wrist] * Vec3::X).z
+        })
+        .fold(f32::INFINITY, f32::min)
+}
+
+#[test]
+fn a_hand_turning_from_in_left_to_in_right_turns_through_out_as_animgen_does() {
+    // Either end is less than half a turn from the neutral orientation (fingers out), on
+    // either side of it: the hand turns back through out, the long way (measured on `deaf`,
+    // `any`, `us`), not the short way through fingers pointing in.
+    let rig = rig();
+    for palm in ["u", "d"] {
+        let sigml = format!(
+            r#"<sigml><hamgestural_sign gloss="t"><sign_manual>
+        <handconfig handshape="flat" extfidir="il" palmor="{palm}"/>
+        <location_bodyarm location="chest"/>
+        <tgt_motion><changeposture/><handconfig extfidir="ir"/></tgt_motion>
+        </sign_manual></hamgestural_sign></sigml>"#
+        );
+        let z = fingers_least_forward(&rig, &sigml);
+        assert!(
+            z > -0.75,
+            "palm {palm}: the fingers point in as far as {z:.3}"
+        );
+    }
+}
