@@ -102,7 +102,6 @@ pub fn solve(
 #[derive(Debug, Clone, Copy)]
 pub struct Prepared {
     shoulder: Vec3,
-    clavicle_inv: Quat,
     clavicle: Clavicle,
     upper_len: f32,
     fore_len: f32,
@@ -266,7 +265,6 @@ impl Prepared {
             .sqrt();
         Self {
             shoulder: rest.pos[arm.upper],
-            clavicle_inv: rest.rot[arm.clavicle].conjugate(),
             clavicle: Clavicle::new(sk, rest, reach, hand, full),
             upper_len: a,
             fore_len: b,
@@ -292,16 +290,17 @@ impl Prepared {
         let d = wrist_target - self.shoulder;
         let dist = d.length();
         let c = &self.clavicle;
-        let (shoulder, clavicle_inv, clavicle) = match c.turn(d, dist, self.far) {
-            None => (self.shoulder, self.clavicle_inv, c.bind),
+        // With the clavicle turned, the shoulder and so the target's direction and distance
+        // from it move too.
+        let (clavicle_inv, clavicle, d, dist) = match c.turn(d, dist, self.far) {
+            None => (c.rest.conjugate(), c.bind, d, dist),
             Some(turn) => {
                 let world = turn * c.rest;
                 let local = (c.parent_inv * world).normalize();
-                (c.root + turn * c.arm, world.conjugate(), local)
+                let d = wrist_target - (c.root + turn * c.arm);
+                (world.conjugate(), local, d, d.length())
             }
         };
-        let d = wrist_target - shoulder;
-        let dist = d.length();
         // A target at the shoulder: reach straight down, as near as allowed.
         let (u, dist) = if dist < 1e-6 {
             (Vec3::NEG_Y, self.near)

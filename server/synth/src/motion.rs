@@ -217,13 +217,21 @@ impl Item {
         }
     }
 
+    /// Calls `f` on every stroke of the item, those inside parallel groups and replays too.
+    fn for_each_stroke_mut(&mut self, f: &mut impl FnMut(&mut Stroke)) {
+        match self {
+            Item::Stroke(s) => f(s),
+            Item::Par { parts, .. } => parts
+                .iter_mut()
+                .flatten()
+                .for_each(|i| i.for_each_stroke_mut(f)),
+            Item::Replayed { items, .. } => items.iter_mut().for_each(|i| i.for_each_stroke_mut(f)),
+        }
+    }
+
     /// Makes every stroke of the item change its handshape ahead of the wrist.
     fn lead_fingers(&mut self) {
-        match self {
-            Item::Stroke(s) => s.lead = true,
-            Item::Par { parts, .. } => parts.iter_mut().flatten().for_each(Item::lead_fingers),
-            Item::Replayed { items, .. } => items.iter_mut().for_each(Item::lead_fingers),
-        }
+        self.for_each_stroke_mut(&mut |s| s.lead = true);
     }
 
     /// Makes every stroke of the item turn the hand as Animgen does, seen from `neutral` (the
@@ -234,16 +242,7 @@ impl Item {
     /// the way of every one (`deaf`'s 172° and `hill`'s 154° the long way); and within signs
     /// (`any`, `us`, `almirah`, `cobbler` turn the long way).
     pub fn turn_from(&mut self, neutral: Quat, lean: Vec3) {
-        match self {
-            Item::Stroke(s) => s.turn_ref = Some((neutral, lean)),
-            Item::Par { parts, .. } => parts
-                .iter_mut()
-                .flatten()
-                .for_each(|i| i.turn_from(neutral, lean)),
-            Item::Replayed { items, .. } => {
-                items.iter_mut().for_each(|i| i.turn_from(neutral, lean))
-            }
-        }
+        self.for_each_stroke_mut(&mut |s| s.turn_ref = Some((neutral, lean)));
     }
 
     /// Whether some stroke of the item takes the wrist somewhere else.
@@ -1485,7 +1484,7 @@ impl Planner<'_> {
                             // apart than they come from (measured on `uniform`: from touching
                             // the shoulders the hands move straight down to the stomach; also
                             // `coolie`, `calm-down`).
-                            let toward = self.toward_middle();
+                            let toward = -self.hand.outward();
                             let now = -toward * start.wrist.x
                                 - self.reach_along(start.rot, &start.fingers, Vec3::X * toward);
                             w.x = self.beside_middle_x(
@@ -2013,20 +2012,11 @@ impl Planner<'_> {
             .fold(0.0_f32, f32::max)
     }
 
-    /// The sign of x from this hand's own side towards the middle (+1 for the dominant hand).
-    fn toward_middle(&self) -> f32 {
-        if self.hand == Hand::Dominant {
-            1.0
-        } else {
-            -1.0
-        }
-    }
-
     /// The wrist's x that stands this hand on its own side of `middle` (the dominant hand to
     /// the avatar's right) with its nearest point `half_gap` from it: one of a pair of hands
     /// side by side.
     pub fn beside_middle_x(&self, middle: f32, half_gap: f32, rot: Quat, fingers: &[Quat]) -> f32 {
-        let toward = self.toward_middle();
+        let toward = -self.hand.outward();
         middle - toward * (half_gap + self.reach_along(rot, fingers, Vec3::X * toward))
     }
 
@@ -2234,22 +2224,14 @@ fn scale_items(items: &mut [Item], origin: Vec3, k: f32) {
 pub(crate) fn turn_circles_half(items: &mut [Item]) -> bool {
     let mut turned = false;
     for it in items {
-        match it {
-            Item::Stroke(s) => {
-                if let Path::Circle { centre, axis, .. } = s.path {
-                    let half = Quat::from_axis_angle(axis, PI);
-                    s.from.wrist = centre + half * (s.from.wrist - centre);
-                    s.to.wrist = centre + half * (s.to.wrist - centre);
-                    turned = true;
-                }
+        it.for_each_stroke_mut(&mut |s| {
+            if let Path::Circle { centre, axis, .. } = s.path {
+                let half = Quat::from_axis_angle(axis, PI);
+                s.from.wrist = centre + half * (s.from.wrist - centre);
+                s.to.wrist = centre + half * (s.to.wrist - centre);
+                turned = true;
             }
-            Item::Par { parts, .. } => {
-                for part in parts {
-                    turned |= turn_circles_half(part);
-                }
-            }
-            Item::Replayed { items, .. } => turned |= turn_circles_half(items),
-        }
+        });
     }
     turned
 }
