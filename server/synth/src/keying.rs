@@ -245,7 +245,7 @@ fn key(
         .map(|i| (i as f32 / key_rate).min(total))
         .collect();
     times.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
-    let source: Vec<f32> = times.iter().map(|&t| warp.inverse(t)).collect();
+    let source = warp.inverse_all(&times);
     let nt = source.len();
     // Bone-major: the keys of driven bone k are keys[k * nt..(k + 1) * nt].
     let mut keys: Vec<Quat> = vec![Quat::IDENTITY; nt * driven.len()];
@@ -359,15 +359,24 @@ impl Warp {
         self.at[i] + (t - i as f32 * self.step) * self.rate[i]
     }
 
-    fn inverse(&self, tau: f32) -> f32 {
-        // The first grid point past tau, then back along that cell's rate.
-        let i = self
-            .at
-            .partition_point(|&a| a <= tau)
-            .clamp(1, self.rate.len())
-            - 1;
-        let t = i as f32 * self.step + (tau - self.at[i]) / self.rate[i];
-        t.clamp(0.0, self.end)
+    /// The timeline times of clip times `taus`: the first grid point past each, found going on
+    /// from the last one's (keys come in increasing order, and the grid points do not
+    /// decrease), then back along that cell's rate.
+    fn inverse_all(&self, taus: &[f32]) -> Vec<f32> {
+        let mut past = 0;
+        taus.iter()
+            .map(|&tau| {
+                if past > 0 && self.at[past - 1] > tau {
+                    past = self.at.partition_point(|&a| a <= tau);
+                }
+                while self.at.get(past).is_some_and(|&a| a <= tau) {
+                    past += 1;
+                }
+                let i = past.clamp(1, self.rate.len()) - 1;
+                let t = i as f32 * self.step + (tau - self.at[i]) / self.rate[i];
+                t.clamp(0.0, self.end)
+            })
+            .collect()
     }
 
     /// Slows the grid cells under every key step where a wrist moves faster than `limit`;
@@ -584,9 +593,14 @@ mod tests {
             (w.forward(1.0) - 1.08).abs() < 1e-5,
             "one 40 ms cell 3x slower"
         );
-        for i in 0..=100 {
-            let t = i as f32 / 100.0;
-            assert!((w.inverse(w.forward(t)) - t).abs() < 1e-5, "t {t}");
+        // Forward and backward in clip time.
+        let ts: Vec<f32> = (0..=100)
+            .chain((0..=100).rev())
+            .map(|i| i as f32 / 100.0)
+            .collect();
+        let taus: Vec<f32> = ts.iter().map(|&t| w.forward(t)).collect();
+        for (t, back) in ts.iter().zip(w.inverse_all(&taus)) {
+            assert!((back - t).abs() < 1e-5, "t {t}");
         }
     }
 
