@@ -11,8 +11,8 @@ WORKDIR /src
 COPY . .
 RUN --mount=type=cache,target=/usr/local/cargo/registry \
     --mount=type=cache,target=/src/target \
-    cargo build --release --locked -p signcast \
- && install -D target/release/signcast /out/signcast
+    cargo build --profile dist --locked -p signcast \
+ && install -D target/dist/signcast /out/signcast
 
 FROM debian:bookworm-slim AS runtime
 # mesa-vulkan-drivers: lavapipe, the CPU Vulkan driver the offscreen renderer uses;
