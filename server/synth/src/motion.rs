@@ -2002,11 +2002,13 @@ impl Planner<'_> {
                 let (r, t) = frames.frame(group.first()?.0)?;
                 let d = r.inverse() * dir_wrist;
                 let base = t.dot(dir_wrist);
+                // One `maxss` per site, where `f32::max` would add a NaN test to each (a NaN
+                // is passed over either way).
                 Some(
                     group
                         .iter()
                         .map(|&(_, off)| base + off.dot(d))
-                        .fold(f32::MIN, f32::max),
+                        .fold(f32::MIN, |far, v| if v > far { v } else { far }),
                 )
             })
             .fold(0.0_f32, f32::max)
