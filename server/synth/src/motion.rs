@@ -1596,7 +1596,8 @@ impl Planner<'_> {
             crate::timing::MAX_STEP,
         );
         let s = Stroke::new(t0, t1, st.pose.clone(), to, path, profile);
-        s.eval_into(t1, &mut st.pose);
+        // The fingers of a stroke that keeps them are the state's already.
+        s.eval_in(t1, &mut st.pose, !s.keeps_fingers());
         out.push(Item::Stroke(s));
         true
     }
