@@ -1237,7 +1237,11 @@ impl Planner<'_> {
                 let start = st.clone();
                 let d = self.duration(motion);
                 let mut tt = t0;
-                let mut seg_start = st.clone();
+                let program = repeat_program(repetition.repetition, repetition.second_repetition);
+                // Where the last performance began, kept only for a reversal or a size change
+                // (`None`: where the repetition started).
+                let reverses = program.contains(&Step::Reverse);
+                let mut seg_start: Option<State> = None;
                 // Each performance is `grow` times the size of the one before
                 // (`repetition_incrdecr`), and a moving repetition starts each one
                 // `shift_step` further on from the last start, the step itself changing by
@@ -1252,25 +1256,28 @@ impl Planner<'_> {
                 });
                 let mut shift = Vec3::ZERO;
                 let mut scale = 1.0;
-                for step in repeat_program(repetition.repetition, repetition.second_repetition) {
+                for step in program {
                     match step {
                         Step::Motion => {
-                            seg_start = st.clone();
+                            if reverses || scale != 1.0 {
+                                seg_start = Some(st.clone());
+                            }
                             let first = out.len();
                             self.plan_timed(motion, d, st, &mut tt, out, ends_last);
-                            if scale != 1.0 {
-                                scale_items(&mut out[first..], seg_start.pose.wrist, scale);
-                                st.pose = end_pose(&out[first..], &seg_start.pose);
+                            if let Some(seg) = seg_start.as_ref().filter(|_| scale != 1.0) {
+                                scale_items(&mut out[first..], seg.pose.wrist, scale);
+                                st.pose = end_pose(&out[first..], &seg.pose);
                                 *ends_last = out.len() > first;
                             }
                             scale *= grow;
                         }
                         Step::Reverse => {
                             // Back along the same way, as long as the motion took.
-                            let to = seg_start.pose.clone();
+                            let seg = seg_start.as_ref().unwrap_or(&start);
+                            let to = seg.pose.clone();
                             *ends_last =
                                 self.push(out, st, tt, tt + d, to, Path::Line, Profile::Targetted);
-                            st.cfg = seg_start.cfg.clone();
+                            st.cfg = seg.cfg.clone();
                             tt += d;
                         }
                         Step::Return => {
