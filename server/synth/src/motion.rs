@@ -1000,7 +1000,7 @@ impl Planner<'_> {
 
     /// Plan `m` from the state at time `*t`, appending items and advancing `*t` and the state.
     /// `m` planned from `t0` on a copy of `st`: the caller keeps what it wants of the copy's
-    /// end state (the parts of a parallel motion, the inner motion of a target).
+    /// end state (the parts of a parallel motion).
     fn plan_on_copy(&self, m: &Motion, st: &State, t0: f32) -> (State, Vec<Item>) {
         self.plan_on_copy_timed(m, self.duration(m), st, t0)
     }
@@ -1309,16 +1309,19 @@ impl Planner<'_> {
                 location,
             } => {
                 let start = st.pose.clone();
+                let start_cfg = st.cfg.clone();
                 // Inner motion first, from the current pose: a posture change inside it (a
                 // nested target, as in `boat`) is what this target's own configuration
-                // builds on.
-                let (sub, inner) = self.plan_on_copy(motion, st, t0);
-                let State {
-                    pose: inner_end,
-                    mut cfg,
-                    place: sub_place,
-                } = sub;
-                let inner_changed = cfg != st.cfg;
+                // builds on. It is planned on the state itself, every part of which the target
+                // sets again.
+                let mut inner = Vec::new();
+                let mut t_inner = t0;
+                let d = self.duration(motion);
+                self.plan_timed(motion, d, st, &mut t_inner, &mut inner, &mut false);
+                let mut cfg = std::mem::take(&mut st.cfg);
+                let sub_place = st.place;
+                let inner_end = &st.pose;
+                let inner_changed = cfg != start_cfg;
                 let home = sub_place.or(self.home);
                 // Applied in place: what addresses no item of this hand leaves `cfg` as it is.
                 let changed = if self.passive {
@@ -1370,7 +1373,7 @@ impl Planner<'_> {
                         sites.map(|(a, b)| {
                             // As for a sign's first constellation: the first site is on the
                             // other hand.
-                            let other = eval_items(partner, t1, &st.pose);
+                            let other = eval_items(partner, t1, &start);
                             let names = location::hand_sites(a);
                             let gap = if c.contact
                                 == Some(signcast_sigml::document::HandContact::Close)
@@ -1508,7 +1511,7 @@ impl Planner<'_> {
                     // `silver`, `engine` and `carrom` 3 cm closer, 31 of 34 such signs closer;
                     // keeping the palm on its own made `velvet`, `weaver` and `tie` 3-5 cm worse).
                     None if self.beside_movement => {
-                        let palm_before = self.palm_world(&inner_end);
+                        let palm_before = self.palm_world(inner_end);
                         let palm_after = self.palm_at(inner_end.wrist, rot, &fingers);
                         palm_before - (palm_after - inner_end.wrist)
                     }
