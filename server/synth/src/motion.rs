@@ -816,8 +816,8 @@ impl Default for Geometry {
     }
 }
 
-/// Everything planning one hand needs.
-#[derive(Debug)]
+/// Everything planning one hand needs (borrowed and small: a copy is cheap).
+#[derive(Debug, Clone, Copy)]
 pub struct Planner<'a> {
     pub sk: &'a Skeleton,
     pub rest: &'a World,
@@ -850,7 +850,7 @@ pub struct Planner<'a> {
     pub mirror_config: bool,
     /// How the hands of a two-handed sign began: what a later hand constellation with neither
     /// sites nor a location brings them back to (`None`: it leaves the hands where they are).
-    pub rejoin: Option<Rejoin>,
+    pub rejoin: Option<&'a Rejoin>,
     /// The hand plans a part of a parallel group beside a movement: a posture change without
     /// a location there keeps the palm centre in place, not the wrist.
     pub beside_movement: bool,
@@ -1133,7 +1133,7 @@ impl Planner<'_> {
                         || ms
                             .iter()
                             .any(|c| !matches!(c.kind, MotionKind::Target { .. })),
-                    ..self.clone_ref()
+                    ..*self
                 };
                 let start = st.pose.clone();
                 let mut parts = Vec::new();
@@ -1224,7 +1224,7 @@ impl Planner<'_> {
                     passive: false,
                     mirror_oi: false,
                     mirror_ud: false,
-                    ..self.clone_ref()
+                    ..*self
                 };
                 let mut tt = t0;
                 inner.plan_ending(mine, st, &mut tt, out, ends_last);
@@ -1362,7 +1362,7 @@ impl Planner<'_> {
                     }
                     _ => None,
                 };
-                let rejoin = bare.and(self.rejoin.as_ref());
+                let rejoin = bare.and(self.rejoin);
                 // Where the posture change puts the wrist: the palm centre stays put unless a
                 // location says otherwise.
                 let meet = match (location, self.partner) {
@@ -1556,29 +1556,6 @@ impl Planner<'_> {
             }
         }
         *t = t1;
-    }
-
-    fn clone_ref(&self) -> Planner<'_> {
-        Planner {
-            sk: self.sk,
-            rest: self.rest,
-            space: self.space,
-            timing: self.timing,
-            geometry: self.geometry,
-            shaper: self.shaper,
-            hand: self.hand,
-            mirror: self.mirror,
-            literal_split: self.literal_split,
-            partner: self.partner,
-            passive: self.passive,
-            mirror_oi: self.mirror_oi,
-            mirror_ud: self.mirror_ud,
-            home: self.home,
-            both: self.both,
-            mirror_config: self.mirror_config,
-            rejoin: self.rejoin.clone(),
-            beside_movement: self.beside_movement,
-        }
     }
 
     /// Appends a stroke to `to` and moves the state to its end; true when it did, false when
@@ -1937,7 +1914,7 @@ impl Planner<'_> {
     /// The dominant hand's touch of a body location without a contact after a first
     /// constellation that touches where it stands (see [`Rejoin::touch_site`]).
     fn touch_target(&self, loc: &Location) -> Option<Target> {
-        let site = self.rejoin.as_ref()?.touch_site.as_ref()?;
+        let site = self.rejoin?.touch_site.as_ref()?;
         let Location::BodyArm(b) = loc else {
             return None;
         };

@@ -586,7 +586,7 @@ fn plan_manual(
         p.mirror_ud = h == 1 && both && m.hands.ud_symm;
         p.home = Some(home);
         p.both = both;
-        p.rejoin = rejoin.clone();
+        p.rejoin = rejoin.as_ref();
         let target = if h == 1 && !nd_active {
             rig.wait[1].clone()
         } else {
