@@ -2112,7 +2112,9 @@ enum Step {
 /// The steps of a repetition (sigml.md §3.5.3: fromstart + fromstart is three performances,
 /// several is three, reverse + reverse is to, fro, to, fro).
 fn repeat_program(first: Option<Repetition>, second: Option<Repetition>) -> Vec<Step> {
-    let mut steps = vec![Step::Motion];
+    // Room for the longest program (two several-times repetitions), allocated once.
+    let mut steps = Vec::with_capacity(9);
+    steps.push(Step::Motion);
     for rep in [first, second].into_iter().flatten() {
         match rep {
             Repetition::Fromstart | Repetition::Swap => steps.extend([Step::Return, Step::Motion]),
