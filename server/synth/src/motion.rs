@@ -1309,7 +1309,9 @@ impl Planner<'_> {
                 location,
             } => {
                 let start = st.pose.clone();
-                let start_cfg = st.cfg.clone();
+                // Only a target inside the inner motion changes the configuration: the one to
+                // compare with is kept only then.
+                let start_cfg = has_target(std::slice::from_ref(motion)).then(|| st.cfg.clone());
                 // Inner motion first, from the current pose: a posture change inside it (a
                 // nested target, as in `boat`) is what this target's own configuration
                 // builds on. It is planned on the state itself, every part of which the target
@@ -1321,7 +1323,7 @@ impl Planner<'_> {
                 let mut cfg = std::mem::take(&mut st.cfg);
                 let sub_place = st.place;
                 let inner_end = &st.pose;
-                let inner_changed = cfg != start_cfg;
+                let inner_changed = start_cfg.is_some_and(|c| c != cfg);
                 let home = sub_place.or(self.home);
                 // Applied in place: what addresses no item of this hand leaves `cfg` as it is.
                 let changed = if self.passive {
@@ -2312,6 +2314,11 @@ pub(crate) fn any_motion(ms: &[Motion], found: &impl Fn(&Motion) -> bool) -> boo
                 _ => false,
             }
     })
+}
+
+/// Whether some motion is a target (a change of posture, perhaps of handshape).
+pub(crate) fn has_target(ms: &[Motion]) -> bool {
+    any_motion(ms, &|m| matches!(m.kind, MotionKind::Target { .. }))
 }
 
 /// Whether a motion has a target with a split configuration or a split location (a change

@@ -58,7 +58,7 @@ pub fn plan_sign(
     };
     // Only a later part or a target comes back to a handshape the sign has made.
     let sign_shaper;
-    let shaper = if parts.len() > 1 || parts.iter().any(|m| has_target(&m.motions)) {
+    let shaper = if parts.len() > 1 || parts.iter().any(|m| motion::has_target(&m.motions)) {
         sign_shaper = rig.shaper.for_sign();
         &sign_shaper
     } else {
@@ -768,13 +768,6 @@ fn make_planner<'a>(
         shaper,
         ..Planner::new(&rig.parts(), hand)
     }
-}
-
-/// Whether some motion is a target (a change of posture, perhaps of handshape).
-fn has_target(ms: &[signcast_sigml::document::Motion]) -> bool {
-    motion::any_motion(ms, &|m| {
-        matches!(m.kind, signcast_sigml::document::MotionKind::Target { .. })
-    })
 }
 
 /// Which motions the other hand of an out-of-phase sign performs backwards (waves, zigzags) or
