@@ -1965,7 +1965,7 @@ impl Planner<'_> {
     /// A point of the hand in the wrist frame, with the given finger rotations.
     pub fn hand_point_local(&self, hp: &HandPoint, fingers: &[Quat], cfg: &HandConfig) -> Vec3 {
         match hp {
-            HandPoint::Palm => sites_local(self.sk, self.hand, fingers, &[PALM]),
+            HandPoint::Palm => sites_local(self.sk, self.hand, fingers, &[palm_site(self.hand)]),
             HandPoint::Default => sites_local(self.sk, self.hand, fingers, default_hand_point(cfg)),
             HandPoint::Sites(s) => sites_local(self.sk, self.hand, fingers, s),
         }
@@ -2018,7 +2018,7 @@ impl Planner<'_> {
 
     /// The palm centre of the hand with its wrist at `wrist`, turned by `rot`.
     fn palm_at(&self, wrist: Vec3, rot: Quat, fingers: &[Quat]) -> Vec3 {
-        wrist + rot * sites_local(self.sk, self.hand, fingers, &[PALM])
+        wrist + rot * sites_local(self.sk, self.hand, fingers, &[palm_site(self.hand)])
     }
 }
 
@@ -2035,6 +2035,14 @@ pub fn hand_point_world<S: AsRef<str>>(
 
 /// The palm centre of a hand (`x` for the side letter).
 const PALM: &str = "H-xP";
+
+/// [`PALM`] of `hand`, its side letter filled in (not spelt out again at every lookup).
+fn palm_site(hand: Hand) -> &'static str {
+    match hand {
+        Hand::Dominant => "H-RP",
+        Hand::Nondominant => "H-LP",
+    }
+}
 
 /// The average of named sites of `hand` (`x` standing for the side letter, or already filled
 /// in) in its wrist frame, the finger joints posed by `fingers`; zero when none is known.
@@ -2344,6 +2352,15 @@ fn targets_split(m: &Motion) -> bool {
 mod tests {
     use super::*;
     use signcast_clip::Interpolate;
+
+    /// The palm site spelt out once per hand is the one `with_side` makes of [`PALM`].
+    #[test]
+    fn the_sided_palm_site_is_palm_with_the_hands_letter() {
+        for hand in [Hand::Dominant, Hand::Nondominant] {
+            let spelt = location::with_side(PALM, hand, str::to_string);
+            assert_eq!(palm_site(hand), spelt);
+        }
+    }
 
     /// A stroke that changes the handshape blends each finger joint as the clip's quaternion
     /// interpolation does (short arc, normalised), bit for bit, across a hemisphere flip; one
