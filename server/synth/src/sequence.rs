@@ -599,17 +599,22 @@ fn plan_manual(
             crate::timing::STEP_FPS,
             crate::timing::MAX_STEP,
         );
-        items[h].push(Item::Stroke(Stroke::new(
-            start,
-            t_motion,
-            prev[h].clone(),
-            target.clone(),
-            Path::Line,
-            profile,
-        )));
+        let way_in = |to| {
+            Item::Stroke(Stroke::new(
+                start,
+                t_motion,
+                prev[h].clone(),
+                to,
+                Path::Line,
+                profile,
+            ))
+        };
         if h == 1 && !nd_active {
+            // Nothing goes on from an idle hand's target: its way in takes it.
+            items[h].push(way_in(target));
             continue;
         }
+        items[h].push(way_in(target.clone()));
         let mut t = t_motion;
         let out_of_phase = h == 1 && both && m.hands.outofphase;
         // Only a hand out of phase looks back at where its motions began.
