@@ -1965,7 +1965,7 @@ impl Planner<'_> {
     /// A point of the hand in the wrist frame, with the given finger rotations.
     pub fn hand_point_local(&self, hp: &HandPoint, fingers: &[Quat], cfg: &HandConfig) -> Vec3 {
         match hp {
-            HandPoint::Palm => sites_local(self.sk, self.hand, fingers, &[palm_site(self.hand)]),
+            HandPoint::Palm => sites_local(self.sk, self.hand, fingers, &[PALM]),
             HandPoint::Default => sites_local(self.sk, self.hand, fingers, default_hand_point(cfg)),
             HandPoint::Sites(s) => sites_local(self.sk, self.hand, fingers, s),
         }
@@ -2018,7 +2018,7 @@ impl Planner<'_> {
 
     /// The palm centre of the hand with its wrist at `wrist`, turned by `rot`.
     fn palm_at(&self, wrist: Vec3, rot: Quat, fingers: &[Quat]) -> Vec3 {
-        wrist + rot * sites_local(self.sk, self.hand, fingers, &[palm_site(self.hand)])
+        wrist + rot * sites_local(self.sk, self.hand, fingers, &[PALM])
     }
 }
 
@@ -2036,7 +2036,7 @@ pub fn hand_point_world<S: AsRef<str>>(
 /// The palm centre of a hand (`x` for the side letter).
 const PALM: &str = "H-xP";
 
-/// [`PALM`] of `hand`, its side letter filled in (not spelt out again at every lookup).
+/// [`PALM`] of `hand`, its side letter filled in.
 fn palm_site(hand: Hand) -> &'static str {
     match hand {
         Hand::Dominant => "H-RP",
@@ -2050,9 +2050,11 @@ fn sites_local<S: AsRef<str>>(sk: &Skeleton, hand: Hand, fingers: &[Quat], names
     let mut sum = Vec3::ZERO;
     let mut n = 0usize;
     for name in names {
-        let p = location::with_side(name.as_ref(), hand, |site| {
-            site_in_wrist(sk, hand, fingers, site)
-        });
+        // The palm, the site most asked for, is not spelt out again each time.
+        let p = match name.as_ref() {
+            PALM => site_in_wrist(sk, hand, fingers, palm_site(hand)),
+            name => location::with_side(name, hand, |site| site_in_wrist(sk, hand, fingers, site)),
+        };
         if let Some(p) = p {
             sum += p;
             n += 1;
