@@ -587,6 +587,22 @@ impl Stroke {
         }
     }
 
+    /// A stroke that starts and ends in `pose` (held, or moving on the spot along `path`): its
+    /// fingers are kept without comparing them joint by joint.
+    pub fn staying(t0: f32, t1: f32, pose: HandPose, path: Path, profile: Profile) -> Self {
+        Self {
+            t0,
+            t1,
+            from: pose.clone(),
+            to: pose,
+            path,
+            profile,
+            lead: false,
+            fingers: FingerChange::Keep,
+            turn_ref: None,
+        }
+    }
+
     /// Whether the stroke takes the wrist somewhere else (more than a centimetre).
     fn travels(&self) -> bool {
         (self.to.wrist - self.from.wrist).length_squared() > 1e-4
@@ -1047,8 +1063,7 @@ impl Planner<'_> {
         let t1 = t0 + dur;
         if self.passive && !motions_split(std::slice::from_ref(m)) && !targets_split(m) {
             // Nothing here addresses the passive hand: it holds while the other one moves.
-            let to = st.pose.clone();
-            *ends_last = self.push(out, st, t0, t1, to, Path::Line, Profile::Linear);
+            *ends_last = self.push(out, st, t0, t1, None, Path::Line, Profile::Linear);
             *t = t1;
             return;
         }
@@ -1077,12 +1092,11 @@ impl Planner<'_> {
                 } else {
                     Profile::Targetted
                 };
-                *ends_last = self.push(out, st, t0, t1, to, path, profile);
+                *ends_last = self.push(out, st, t0, t1, Some(to), path, profile);
             }
             MotionKind::Circular(c) => {
                 let path = self.circle_path(c, st);
-                let to = st.pose.clone();
-                *ends_last = self.push(out, st, t0, t1, to, path, Profile::Linear);
+                *ends_last = self.push(out, st, t0, t1, None, path, Profile::Linear);
             }
             MotionKind::Wrist { motion, size } => {
                 let (a1, a2, cycles, _) = wrist_table(*motion);
@@ -1098,8 +1112,7 @@ impl Planner<'_> {
                     amp2: a2 * k,
                     cycles,
                 };
-                let to = st.pose.clone();
-                *ends_last = self.push(out, st, t0, t1, to, path, Profile::Linear);
+                *ends_last = self.push(out, st, t0, t1, None, path, Profile::Linear);
             }
             MotionKind::Fingerplay { digits } => {
                 let joints = self.fingerplay_joints(digits.as_ref().map(|d| d.as_slice()));
@@ -1109,15 +1122,13 @@ impl Planner<'_> {
                     amp2: -0.05,
                     cycles: 2.0,
                 };
-                let to = st.pose.clone();
-                *ends_last = self.push(out, st, t0, t1, to, path, Profile::Linear);
+                *ends_last = self.push(out, st, t0, t1, None, path, Profile::Linear);
             }
             MotionKind::ChangePosture { .. }
             | MotionKind::NoMotion
             | MotionKind::Cross(_)
             | MotionKind::Nonmanual { .. } => {
-                let to = st.pose.clone();
-                *ends_last = self.push(out, st, t0, t1, to, Path::Line, Profile::Targetted);
+                *ends_last = self.push(out, st, t0, t1, None, Path::Line, Profile::Targetted);
             }
             MotionKind::Seq(ms) => {
                 for c in ms {
@@ -1229,8 +1240,7 @@ impl Planner<'_> {
                 let mut tt = t0;
                 inner.plan_ending(mine, st, &mut tt, out, ends_last);
                 if tt < t1 - 1e-4 {
-                    let to = st.pose.clone();
-                    *ends_last = self.push(out, st, tt, t1, to, Path::Line, Profile::Linear);
+                    *ends_last = self.push(out, st, tt, t1, None, Path::Line, Profile::Linear);
                 }
             }
             MotionKind::Repeat { motion, repetition } => {
@@ -1274,7 +1284,7 @@ impl Planner<'_> {
                         Step::Reverse => {
                             // Back along the same way, as long as the motion took.
                             let seg = seg_start.as_ref().unwrap_or(&start);
-                            let to = seg.pose.clone();
+                            let to = Some(seg.pose.clone());
                             *ends_last =
                                 self.push(out, st, tt, tt + d, to, Path::Line, Profile::Targetted);
                             st.cfg = seg.cfg.clone();
@@ -1290,6 +1300,7 @@ impl Planner<'_> {
                                 shift_step *= step_grow;
                                 let mut to = start.pose.clone();
                                 to.wrist += shift;
+                                let to = Some(to);
                                 *ends_last =
                                     self.push(out, st, tt, tt + ret, to, Path::Line, Profile::Lax);
                                 st.cfg = start.cfg.clone();
@@ -1299,8 +1310,7 @@ impl Planner<'_> {
                     }
                 }
                 if tt < t1 - 1e-4 {
-                    let to = st.pose.clone();
-                    *ends_last = self.push(out, st, tt, t1, to, Path::Line, Profile::Linear);
+                    *ends_last = self.push(out, st, tt, t1, None, Path::Line, Profile::Linear);
                 }
             }
             MotionKind::Target {
@@ -1560,8 +1570,9 @@ impl Planner<'_> {
         *t = t1;
     }
 
-    /// Appends a stroke to `to` and moves the state to its end; true when it did, false when
-    /// the time is too short for one and the state only jumps to `to`.
+    /// Appends a stroke to `to` (`None`: where the state is, held or moving on the spot along
+    /// `path`) and moves the state to its end; true when it did, false when the time is too
+    /// short for one and the state only jumps to `to`.
     #[allow(clippy::too_many_arguments)]
     fn push(
         &self,
@@ -1569,22 +1580,29 @@ impl Planner<'_> {
         st: &mut State,
         t0: f32,
         t1: f32,
-        to: HandPose,
+        to: Option<HandPose>,
         path: Path,
         profile: Profile,
     ) -> bool {
         if t1 <= t0 + 1e-5 {
-            st.pose = to;
+            if let Some(to) = to {
+                st.pose = to;
+            }
             return false;
         }
-        let dist = (to.wrist - st.pose.wrist).length();
+        let dist = to
+            .as_ref()
+            .map_or(0.0, |to| (to.wrist - st.pose.wrist).length());
         let profile = profile.limited(
             dist,
             t1 - t0,
             crate::timing::STEP_FPS,
             crate::timing::MAX_STEP,
         );
-        let s = Stroke::new(t0, t1, st.pose.clone(), to, path, profile);
+        let s = match to {
+            Some(to) => Stroke::new(t0, t1, st.pose.clone(), to, path, profile),
+            None => Stroke::staying(t0, t1, st.pose.clone(), path, profile),
+        };
         // The fingers of a stroke that keeps them are the state's already.
         s.eval_in(t1, &mut st.pose, !s.keeps_fingers());
         out.push(Item::Stroke(s));

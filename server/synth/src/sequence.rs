@@ -742,7 +742,7 @@ fn plan_manual(
             .unwrap_or_else(|| motion::end_pose(&items[h], &prev[h]));
         let last_t = items[h].last().map_or(start, Item::end);
         if last_t < end - 1e-4 {
-            let hold = Stroke::new(last_t, end, last.clone(), last, Path::Line, Profile::Linear);
+            let hold = Stroke::staying(last_t, end, last, Path::Line, Profile::Linear);
             let pose = hold.eval(end);
             items[h].push(Item::Stroke(hold));
             pose
