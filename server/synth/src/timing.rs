@@ -213,9 +213,12 @@ impl Profile {
     /// 58 % of the change in the first frame of a lax transition, 26 % in a targetted one,
     /// where the wrist has gone 4 %; and on `coolie`'s posture change), as the wrist otherwise.
     pub fn fingers(self) -> Profile {
-        match self.table() {
-            Some(t) if *t == TARGETTED => Profile::TargettedFingers,
-            Some(t) if *t == LAX => Profile::LaxFingers,
+        // The plain tables by variant: comparing their entries is for capped ones only.
+        match self {
+            Profile::Targetted => Profile::TargettedFingers,
+            Profile::Lax => Profile::LaxFingers,
+            Profile::Capped { table, .. } if *table == TARGETTED => Profile::TargettedFingers,
+            Profile::Capped { table, .. } if *table == LAX => Profile::LaxFingers,
             _ => self,
         }
     }
@@ -234,7 +237,9 @@ impl Profile {
 /// A table of progress at tenths of the time, read at `u` (0..=1) between its entries.
 fn tabled(table: &[f32; 11], u: f32) -> f32 {
     let x = u * 10.0;
-    let i = (x.floor() as usize).min(9);
+    // The cast truncates, which is the floor at and above 0 and saturates to 0 below as the
+    // floor would (`floor` is a libm call without SSE4.1).
+    let i = (x as usize).min(9);
     let f = x - i as f32;
     table[i] + (table[i + 1] - table[i]) * f
 }
