@@ -286,6 +286,11 @@ impl Prepared {
     /// rotation, the turn by α + β, does not depend on B at all. n is the plane's normal
     /// however straight the arm, so no straight-arm case is needed.
     pub fn solve(&self, wrist_target: Vec3, hand_rot: Quat) -> ArmPose {
+        self.reach(wrist_target).turn_hand(hand_rot)
+    }
+
+    /// The arm up to the forearm for `wrist_target`: all of [`Prepared::solve`] but the hand.
+    fn reach(&self, wrist_target: Vec3) -> Reached {
         let (a, b) = (self.upper_len, self.fore_len);
         let d = wrist_target - self.shoulder;
         let dist = d.length();
@@ -328,11 +333,33 @@ impl Prepared {
         };
         // Unit to rounding already; normalised so that chains of them stay unit to an ulp
         // (a world rotation a few ulps short is 1e-3 rad off through acos).
-        ArmPose {
+        Reached {
             clavicle,
             upper: (clavicle_inv * upper_world).normalize(),
             lower: bend.normalize(),
-            wrist: (lower_world.conjugate() * hand_rot).normalize(),
+            lower_inv: lower_world.conjugate(),
+        }
+    }
+}
+
+/// An arm solved for a wrist target ([`Prepared::reach`]), the forearm's world rotation
+/// inverted for the hand's.
+#[derive(Debug, Clone, Copy)]
+struct Reached {
+    clavicle: Quat,
+    upper: Quat,
+    lower: Quat,
+    lower_inv: Quat,
+}
+
+impl Reached {
+    /// The arm with the hand in world rotation `hand_rot`.
+    fn turn_hand(&self, hand_rot: Quat) -> ArmPose {
+        ArmPose {
+            clavicle: self.clavicle,
+            upper: self.upper,
+            lower: self.lower,
+            wrist: (self.lower_inv * hand_rot).normalize(),
         }
     }
 }
@@ -380,11 +407,12 @@ fn signed_as_from_mat3(q: Quat) -> (Quat, bool) {
 
 /// A [`Prepared`] arm solved target after target, as keying does: a target that repeats the
 /// last one (a hand held still, the rest before a sign, a handshape change in place — a sixth
-/// of the corpus's keys) gives the last pose again without solving.
+/// of the corpus's keys) gives the last pose again without solving, and one that only turns
+/// the hand (a tenth of the solves: wrist motions, turns in place) solves the hand alone.
 #[derive(Debug, Clone, Copy)]
 pub struct Held {
     arm: Prepared,
-    last: Option<(Vec3, Quat, ArmPose)>,
+    last: Option<(Vec3, Reached, Quat, ArmPose)>,
 }
 
 impl Held {
@@ -392,16 +420,20 @@ impl Held {
         Self { arm, last: None }
     }
 
-    /// [`Prepared::solve`], or the last pose when the target repeats exactly.
+    /// [`Prepared::solve`]: the last pose when the target repeats exactly, the last arm with
+    /// the hand turned when only the hand's rotation changes.
     pub fn solve(&mut self, wrist_target: Vec3, hand_rot: Quat) -> ArmPose {
-        if let Some((w, r, pose)) = self.last
-            && w == wrist_target
-            && r == hand_rot
-        {
-            return pose;
-        }
-        let pose = self.arm.solve(wrist_target, hand_rot);
-        self.last = Some((wrist_target, hand_rot, pose));
+        let reached = match self.last {
+            Some((w, reached, r, pose)) if w == wrist_target => {
+                if r == hand_rot {
+                    return pose;
+                }
+                reached
+            }
+            _ => self.arm.reach(wrist_target),
+        };
+        let pose = reached.turn_hand(hand_rot);
+        self.last = Some((wrist_target, reached, hand_rot, pose));
         pose
     }
 }
