@@ -475,6 +475,41 @@ pub struct KeyCursor {
     /// The item in force at the last key and the time it was evaluated at (for no items at
     /// all, index 0 at 0).
     last: Option<(usize, f32)>,
+    /// What that item's keys need of the timeline, read once rather than at every key.
+    known: Option<InForce>,
+}
+
+/// The times that tell whether an item is still in force ([`active_near`]'s tests on it),
+/// and whether it holds still or keeps its fingers.
+#[derive(Debug, Clone, Copy)]
+struct InForce {
+    first_start: f32,
+    start: f32,
+    next_start: Option<f32>,
+    end: f32,
+    held: bool,
+    fixed_fingers: bool,
+}
+
+impl InForce {
+    /// What is known of `it`, item `i` of `items`.
+    fn of(items: &[Item], i: usize, it: &Item) -> Self {
+        Self {
+            first_start: items.first().unwrap_or(it).start(),
+            start: it.start(),
+            next_start: items.get(i + 1).map(Item::start),
+            end: it.end(),
+            held: it.held(),
+            fixed_fingers: it.fixed_fingers(),
+        }
+    }
+
+    /// Whether [`active_near`] with this item as the hint gives it at `t`.
+    fn in_force(&self, t: f32) -> bool {
+        let before_first = t <= self.first_start;
+        let started = |start: f32| start <= t;
+        !before_first && started(self.start) && self.next_start.is_none_or(|n| !started(n))
+    }
 }
 
 /// [`eval_items`] into `out` one key after another (its finger buffer reused, `pool` as
@@ -492,18 +527,31 @@ pub fn eval_items_keyed(
     cursor: &mut KeyCursor,
 ) -> KeyChange {
     let last = cursor.last;
-    let Some((i, it, at)) = active_near(items, t, last.map(|l| l.0)) else {
-        if last.is_some() {
-            return KeyChange::None;
+    // The last key's item while it is still in force, found without reading the items.
+    let still = last
+        .zip(cursor.known)
+        .filter(|(_, k)| k.in_force(t))
+        .and_then(|((i, _), k)| Some((i, items.get(i)?, t.min(k.end), k)));
+    let (i, it, at, known) = match still {
+        Some(found) => found,
+        None => {
+            let Some((i, it, at)) = active_near(items, t, last.map(|l| l.0)) else {
+                if last.is_some() {
+                    return KeyChange::None;
+                }
+                copy_pose(out, before, true);
+                cursor.last = Some((0, 0.0));
+                return KeyChange::HandAndFingers;
+            };
+            let known = InForce::of(items, i, it);
+            cursor.known = Some(known);
+            (i, it, at, known)
         }
-        copy_pose(out, before, true);
-        cursor.last = Some((0, 0.0));
-        return KeyChange::HandAndFingers;
     };
     cursor.last = Some((i, at));
     match last {
-        Some(l) if l == (i, at) || (l.0 == i && it.held()) => KeyChange::None,
-        Some((l, _)) if l == i && it.fixed_fingers() => {
+        Some(l) if l == (i, at) || (l.0 == i && known.held) => KeyChange::None,
+        Some((l, _)) if l == i && known.fixed_fingers => {
             it.eval_in(at, out, pool, false);
             KeyChange::Hand
         }
