@@ -172,6 +172,9 @@ impl FingerChange {
 
 /// A piece of a hand's timeline.
 #[derive(Debug, Clone, PartialEq)]
+// A tag of its own: otherwise the variant is told by a niche in a stroke's fields, decoded by
+// every `start`, `end` and match (keying reads them at every key; measured 21 M instructions).
+#[repr(u8)]
 pub enum Item {
     Stroke(Stroke),
     /// Parallel parts from a common start pose; their changes add up. Made by [`Item::par`].
