@@ -148,8 +148,8 @@ struct FingerKeys {
     /// `per` rotations per block.
     values: Vec<Quat>,
     per: usize,
-    /// The rotations in force (the last block's, or the bind pose before the first).
-    current: Vec<Quat>,
+    /// The rotations before the first block.
+    bind: Vec<Quat>,
 }
 
 impl FingerKeys {
@@ -160,7 +160,7 @@ impl FingerKeys {
             starts: Vec::with_capacity(keys),
             values: Vec::with_capacity(keys * bind.len()),
             per: bind.len(),
-            current: bind,
+            bind,
         }
     }
 
@@ -169,25 +169,30 @@ impl FingerKeys {
         let keep = self.starts.partition_point(|&s| s < upto);
         self.starts.truncate(keep);
         self.values.truncate(keep * self.per);
-        if let Some(last) = self
-            .values
-            .get(self.values.len().saturating_sub(self.per)..)
-            && !last.is_empty()
-        {
-            self.current.copy_from_slice(last);
-        }
         self
     }
 
     /// The hand's finger rotations at key `i` (a finger `pose` does not give keeps its last).
+    /// A whole pose is the new block as it is: one copy, not one into the rotations in force
+    /// and another from there.
     fn push(&mut self, i: usize, pose: &[Quat]) {
-        let m = pose.len().min(self.per);
-        if !self.starts.is_empty() && pose[..m] == self.current[..m] {
+        let (per, at) = (self.per, self.values.len());
+        let m = pose.len().min(per);
+        let last = at.saturating_sub(per);
+        if !self.starts.is_empty() && pose[..m] == self.values[last..last + m] {
             return;
         }
-        self.current[..m].copy_from_slice(&pose[..m]);
+        if m < per {
+            if self.starts.is_empty() {
+                self.values.extend_from_slice(&self.bind);
+            } else {
+                self.values.extend_from_within(last..at);
+            }
+            self.values[at..at + m].copy_from_slice(&pose[..m]);
+        } else {
+            self.values.extend_from_slice(&pose[..m]);
+        }
         self.starts.push(i);
-        self.values.extend_from_slice(&self.current);
     }
 
     /// The curve of finger `p`: what [`every_key`] makes of its key at every time.
@@ -275,8 +280,7 @@ fn key(
     let mut poses = [rig.wait[0].clone(), rig.wait[1].clone()];
     let mut pool = Vec::new();
     let mut cursors = [KeyCursor::default(); 2];
-    let mut arms = [Hand::Dominant, Hand::Nondominant]
-        .map(|h| crate::ik::Held::new(crate::ik::Prepared::new(sk, &rig.rest, &rig.reach, h)));
+    let mut arms = [Hand::Dominant, Hand::Nondominant].map(|h| crate::ik::Held::new(*rig.arm(h)));
     for (i, &t) in source.iter().enumerate().skip(reused) {
         let mut at = [Vec3::ZERO; 2];
         for hand in [Hand::Dominant, Hand::Nondominant] {

@@ -43,7 +43,7 @@ use crate::fingers::FingerShaper;
 use crate::location::{Space, SpaceConfig};
 use crate::motion::Geometry;
 use crate::posture::HandPose;
-use crate::skeleton::{Skeleton, World};
+use crate::skeleton::{Hand, Skeleton, World};
 use crate::timing::Timing;
 
 /// Why synthesis cannot start or a sign cannot be made.
@@ -171,6 +171,8 @@ pub struct Rig {
     /// The avatar's nonmanuals, when the rig was made from a whole avatar
     /// ([`Rig::from_avatar`]): [`synthesize_with`] then adds them to every clip.
     pub nonmanuals: Option<nonmanual::NonmanualRig>,
+    /// Each arm's IK constants (from `sk`, `rest` and `reach`), made once for every clip.
+    arms: [ik::Prepared; 2],
 }
 
 /// Borrowed parts of a rig being built (for the wait posture).
@@ -185,6 +187,11 @@ pub struct RigParts<'a> {
 }
 
 impl Rig {
+    /// The IK constants of `hand`'s arm.
+    pub fn arm(&self, hand: Hand) -> &ik::Prepared {
+        &self.arms[hand.index()]
+    }
+
     /// The rig's parts, borrowed (what a [`motion::Planner`] plans with).
     pub fn parts(&self) -> RigParts<'_> {
         RigParts {
@@ -238,7 +245,10 @@ impl Rig {
             shaper: &shaper,
         };
         let wait = sequence::wait_posture(&parts, settings.wait.as_ref());
+        let arms = [Hand::Dominant, Hand::Nondominant]
+            .map(|h| ik::Prepared::new(&sk, &rest, &settings.reach, h));
         Ok(Rig {
+            arms,
             rest,
             space,
             timing: settings.timing,
@@ -283,8 +293,14 @@ pub fn synthesize_with(doc: &Document, rig: &Rig, options: &Options) -> Synthesi
     for (index, sign) in doc.signs.iter().enumerate() {
         match sequence::plan_sign(rig, sign, t, &poses) {
             Ok((a, b, end_poses, end)) => {
-                tl.hands[0].extend(a);
-                tl.hands[1].extend(b);
+                // The first sign's items become the timeline (no copy); later ones join it.
+                for (hand, items) in tl.hands.iter_mut().zip([a, b]) {
+                    if hand.is_empty() {
+                        *hand = items;
+                    } else {
+                        hand.extend(items);
+                    }
+                }
                 tl.spans.push(signcast_clip::SignSpan {
                     gloss: sign.gloss.to_lowercase(),
                     start: t,
