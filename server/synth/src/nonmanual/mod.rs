@@ -641,8 +641,14 @@ fn compress_sums(times: &[f32], sums: &Sums) -> Curve<f32> {
     {
         return Curve::constant(v0);
     }
-    let mut kt = vec![t0];
-    let mut kv = vec![v0];
+    // Room for the keys usually kept (the first, the stored ones, a few outside them): grown
+    // key by key the two vectors took ~7 reallocations a channel.
+    let (mut kt, mut kv) = (
+        Vec::with_capacity(stored.len() + 4),
+        Vec::with_capacity(stored.len() + 4),
+    );
+    kt.push(t0);
+    kv.push(v0);
     let generic = |kt: &mut Vec<f32>, kv: &mut Vec<f32>, i: usize| {
         if i + 1 < n {
             keep_unless_interpolated(
