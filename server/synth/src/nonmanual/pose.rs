@@ -101,15 +101,14 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
             let mut from = 0;
             for &(y, q) in &hold_keys {
                 let at = from + partition_near_front(&mapped[from..], |x| x.total_cmp(&y).is_le());
-                t.extend_from_slice(&mapped[from..at]);
-                v.extend_from_slice(&values[from..at]);
-                t.push(y);
-                v.push(q);
+                extend_apart(&mut t, &mut v, &mapped[from..at], &values[from..at]);
+                if !t.last().is_some_and(|&l| near(y, l)) {
+                    t.push(y);
+                    v.push(q);
+                }
                 from = at;
             }
-            t.extend_from_slice(&mapped[from..]);
-            v.extend_from_slice(&values[from..]);
-            dedup_keys(&mut t, &mut v);
+            extend_apart(&mut t, &mut v, &mapped[from..], &values[from..]);
         } else {
             let mut keys: Vec<(f32, Quat)> = mapped
                 .iter()
@@ -127,30 +126,23 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
     }
 }
 
-/// Drops the keys whose time is within the tolerance of the last key kept, as
-/// `dedup_by(|a, b| near(a.0, b.0))` on the pairs would: runs of kept keys move in one copy.
-fn dedup_keys(t: &mut Vec<f32>, v: &mut Vec<Quat>) {
-    let n = t.len().min(v.len());
-    // Up to the first key near the one before it every key is kept where it is.
-    let first = apart(&t[..n]);
-    if first == n {
-        return;
-    }
-    let (mut w, mut r) = (first, first);
-    while r < n {
-        if near(t[r], t[w - 1]) {
-            r += 1;
+/// Appends the keys `(ts, vs)` to `(t, v)` but those within the tolerance of the last key
+/// kept, as `dedup_by(|a, b| near(a.0, b.0))` on all the pairs would: runs of kept keys go in
+/// one copy (deduplicating after the merge moved every key after a hold's again).
+fn extend_apart(t: &mut Vec<f32>, v: &mut Vec<Quat>, ts: &[f32], vs: &[Quat]) {
+    let n = ts.len().min(vs.len());
+    let mut k = 0;
+    while k < n {
+        if t.last().is_some_and(|&l| near(ts[k], l)) {
+            k += 1;
             continue;
         }
         // Kept, and so is each next key not near the one before it.
-        let run = apart(&t[r..n]);
-        t.copy_within(r..r + run, w);
-        v.copy_within(r..r + run, w);
-        w += run;
-        r += run;
+        let run = apart(&ts[k..n]);
+        t.extend_from_slice(&ts[k..k + run]);
+        v.extend_from_slice(&vs[k..k + run]);
+        k += run;
     }
-    t.truncate(w);
-    v.truncate(w);
 }
 
 /// How many keys from the start of `t` come each after one they are not [`near`]: the
