@@ -61,10 +61,12 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
         let c = &b.rotation;
         let (times, values) = (c.times(), c.values());
         hold_keys.clear();
-        // Holds come in time order: one forward walk over the keys finds each hold's pose
-        // (sampling from the cursor searches afresh where a hold goes back).
+        // Holds come in time order: the cursor widens its way forward to each hold's key
+        // (a few holds in many keys: walking there key by key cost more), then samples there
+        // (and searches afresh where a hold goes back).
         let mut cursor = 0;
         for h in &held {
+            cursor += partition_near_front(&times[cursor..], |&k| k <= h.old_end);
             let q = c.sample_from(h.old_end, &mut cursor);
             hold_keys.push((h.old_end + h.shift, q));
             hold_keys.push((h.old_end + h.shift + h.extra, q));
