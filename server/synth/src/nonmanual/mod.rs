@@ -548,10 +548,13 @@ pub(crate) fn envelope_sums(envs: &[&Envelope], times: &[f32]) -> Sums {
     // Keys where every envelope is active (where the sign of a zero sum stays).
     let all_lo = ranges.iter().map(|r| r.0).max().unwrap_or(0);
     let all_hi = ranges.iter().map(|r| r.1).min().unwrap_or(0);
-    let mut vals = vec![0.0_f32; hi - lo];
+    // The empty sum where some envelope is active, 0 between: written once, in order.
+    let mut vals = Vec::with_capacity(hi - lo);
     for &(a, b) in &union {
-        vals[a - lo..b - lo].fill(empty);
+        vals.resize(a - lo, 0.0_f32);
+        vals.resize(b - lo, empty);
     }
+    vals.resize(hi - lo, 0.0);
     for (e, &(a, b)) in envs.iter().zip(&ranges) {
         if a >= b {
             continue;
