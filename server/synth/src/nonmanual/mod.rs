@@ -391,7 +391,7 @@ fn key_times(duration: f32, rate: f32, envs: &[Envelope]) -> Vec<f32> {
         extra.extend([e.start - 1e-3, e.start, a1, r0, r1, r1 + 1e-3]);
     }
     extra.retain(keep);
-    extra.sort_by(f32::total_cmp);
+    sort_nearly_sorted(&mut extra);
     // Bounded: a clip is minutes long at most, and the count grows with it only linearly.
     let n = (d * rate).ceil() as usize;
     // The grid is already sorted (and all of it kept): merging the sorted boundaries into it
@@ -420,6 +420,30 @@ fn key_times(duration: f32, rate: f32, envs: &[Envelope]) -> Vec<f32> {
         keep_apart(x, &mut t);
     }
     t
+}
+
+/// Sorts times by `total_cmp` (under which equal times are the same bits: every sort gives
+/// the same list). Envelopes come sign by sign, each with its boundaries in order, so the
+/// list is nearly sorted: insertion moves each time past the few it overlaps (up to 10 moves a
+/// time on the corpus). Past n·log2(n) moves, the order of the general sort's comparisons,
+/// that sort finishes instead.
+fn sort_nearly_sorted(xs: &mut [f32]) {
+    let budget = xs.len() * xs.len().max(2).ilog2() as usize;
+    let mut moves = 0;
+    for i in 1..xs.len() {
+        let x = xs[i];
+        let mut j = i;
+        while j > 0 && x.total_cmp(&xs[j - 1]).is_lt() {
+            xs[j] = xs[j - 1];
+            j -= 1;
+        }
+        xs[j] = x;
+        moves += i - j;
+        if moves > budget {
+            xs.sort_by(f32::total_cmp);
+            return;
+        }
+    }
 }
 
 /// Whether `a` is within `eps` of `b` (false for NaN).
@@ -897,6 +921,28 @@ pub(crate) mod tests {
                     "case {case} mask {mask}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn nearly_sorted_times_sort_as_the_general_sort_does() {
+        let mut r = Lcg(3);
+        for case in 0..200 {
+            let n = case % 50;
+            // Ascending times with noise growing with the case; every tenth reversed (past
+            // the budget of moves).
+            let mut xs: Vec<f32> = (0..n)
+                .map(|i| i as f32 * 0.1 + (case as f32 / 20.0) * r.next())
+                .collect();
+            if case % 10 == 9 {
+                xs.reverse();
+            }
+            xs.extend([0.0, -0.0, f32::NAN]);
+            let mut want = xs.clone();
+            want.sort_by(f32::total_cmp);
+            sort_nearly_sorted(&mut xs);
+            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&xs), bits(&want), "case {case}");
         }
     }
 
