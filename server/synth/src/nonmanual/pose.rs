@@ -79,40 +79,52 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
         {
             hold_keys.sort_by(|a, b| a.0.total_cmp(&b.0));
         }
-        mapped.clear();
-        if ordered {
-            // The keys a hold comes before are those after a point in time: the keys
-            // between consecutive such points move by the same running sum.
-            let mut start = 0;
-            for &(h, p) in &steps {
-                let end = start + partition_near_front(&times[start..], |&t| !before(h, t));
-                mapped.extend(times[start..end].iter().map(|&t| t + p));
-                start = end;
-            }
-            let p = prefix.last().copied().unwrap_or(0.0);
-            mapped.extend(times[start..].iter().map(|&t| t + p));
+        let last = times.last().copied().unwrap_or(0.0);
+        let moved: &[f32] = if ordered
+            && steps
+                .first()
+                .is_some_and(|&(h, p)| p == 0.0 && p.is_sign_negative() && !before(h, last))
+        {
+            // No hold comes before any key (a sign lengthened at its end, the common case),
+            // and adding the empty sum changes no bits: the keys stay where they are.
+            times
         } else {
-            mapped.extend(times.iter().map(|&t| map(t)));
-        }
+            mapped.clear();
+            if ordered {
+                // The keys a hold comes before are those after a point in time: the keys
+                // between consecutive such points move by the same running sum.
+                let mut start = 0;
+                for &(h, p) in &steps {
+                    let end = start + partition_near_front(&times[start..], |&t| !before(h, t));
+                    mapped.extend(times[start..end].iter().map(|&t| t + p));
+                    start = end;
+                }
+                let p = prefix.last().copied().unwrap_or(0.0);
+                mapped.extend(times[start..].iter().map(|&t| t + p));
+            } else {
+                mapped.extend(times.iter().map(|&t| map(t)));
+            }
+            &mapped
+        };
         let (mut t, mut v): (Vec<f32>, Vec<Quat>);
-        if rising || mapped.windows(2).all(|w| w[0].total_cmp(&w[1]).is_le()) {
+        if rising || moved.windows(2).all(|w| w[0].total_cmp(&w[1]).is_le()) {
             // The moved keys are still in order: merging the hold keys in (after moved keys
             // at equal times) gives what the stable sort of both would.
-            let n = mapped.len() + hold_keys.len();
+            let n = moved.len() + hold_keys.len();
             (t, v) = (Vec::with_capacity(n), Vec::with_capacity(n));
             let mut from = 0;
             for &(y, q) in &hold_keys {
-                let at = from + partition_near_front(&mapped[from..], |x| x.total_cmp(&y).is_le());
-                extend_apart(&mut t, &mut v, &mapped[from..at], &values[from..at]);
+                let at = from + partition_near_front(&moved[from..], |x| x.total_cmp(&y).is_le());
+                extend_apart(&mut t, &mut v, &moved[from..at], &values[from..at]);
                 if !t.last().is_some_and(|&l| near(y, l)) {
                     t.push(y);
                     v.push(q);
                 }
                 from = at;
             }
-            extend_apart(&mut t, &mut v, &mapped[from..], &values[from..]);
+            extend_apart(&mut t, &mut v, &moved[from..], &values[from..]);
         } else {
-            let mut keys: Vec<(f32, Quat)> = mapped
+            let mut keys: Vec<(f32, Quat)> = moved
                 .iter()
                 .copied()
                 .zip(values.iter().copied())
@@ -669,6 +681,14 @@ mod tests {
             }
             if case % 7 == 3 {
                 holds.reverse();
+            }
+            if case % 4 == 2 {
+                // One sign lengthened at its end, after every key: no key moves.
+                holds = vec![Hold {
+                    old_end: duration,
+                    shift: 0.0,
+                    extra: 0.3,
+                }];
             }
             let (mut a, mut b) = (base.clone(), base.clone());
             retime(&mut a, &holds);
