@@ -5,7 +5,7 @@
 
 use std::f32::consts::{PI, TAU};
 
-use glam::{Quat, Vec3};
+use glam::{Mat4, Quat, Vec3, Vec4};
 use signcast_sigml::document::{
     BodyLocation, CircularMotion, DirectedMotion, Direction8, EllipseDirection, HandConfig,
     HandLocation, Location, Manner, Motion, MotionKind, Repetition, Side, SimpleLocation, Size,
@@ -354,11 +354,7 @@ impl Item {
                     out.wrist += p.wrist - start.wrist;
                     out.rot = (p.rot * inv) * out.rot;
                     if changes_fingers && p.fingers != start.fingers {
-                        for ((f, pf), sf) in
-                            out.fingers.iter_mut().zip(&p.fingers).zip(&start.fingers)
-                        {
-                            *f = (*pf * sf.inverse()) * *f;
-                        }
+                        add_change(&mut out.fingers, &p.fingers, &start.fingers);
                     }
                 }
                 pool.push(p);
@@ -366,6 +362,51 @@ impl Item {
             }
         }
     }
+}
+
+/// `f = (p · s⁻¹) · f` for each joint's `f` in `out`, `p` in `part`, `s` in `start`: a parallel
+/// part's change of the fingers added on. Four joints at a time, one in each lane of the
+/// components' vectors: the operations of glam's two products in their order, so the same
+/// bits, without the shuffles each product makes of its quaternions (measured: a third of the
+/// instructions, the products having been most of what evaluating a parallel group costs).
+fn add_change(out: &mut [Quat], part: &[Quat], start: &[Quat]) {
+    let n = out.len().min(part.len()).min(start.len());
+    let whole = n - n % 4;
+    let (out, rest) = out[..n].split_at_mut(whole);
+    let lanes = |q: &[Quat]| {
+        let [x, y, z, w] = [0, 1, 2, 3].map(|k| Vec4::from(q[k]));
+        let m = Mat4::from_cols(x, y, z, w).transpose();
+        [m.x_axis, m.y_axis, m.z_axis, m.w_axis]
+    };
+    for ((f, p), s) in out
+        .chunks_exact_mut(4)
+        .zip(part.chunks_exact(4))
+        .zip(start.chunks_exact(4))
+    {
+        let [sx, sy, sz, sw] = lanes(s);
+        let change = lane_product(lanes(p), [-sx, -sy, -sz, sw]);
+        let [x, y, z, w] = lane_product(change, lanes(f));
+        let m = Mat4::from_cols(x, y, z, w).transpose();
+        for (q, c) in f.iter_mut().zip([m.x_axis, m.y_axis, m.z_axis, m.w_axis]) {
+            *q = Quat::from_vec4(c);
+        }
+    }
+    for ((f, p), s) in rest.iter_mut().zip(&part[whole..]).zip(&start[whole..]) {
+        *f = (*p * s.inverse()) * *f;
+    }
+}
+
+/// The quaternion products `l · r` of four pairs, their x, y, z and w components each a
+/// vector: glam's SSE2 `Quat * Quat` lane for lane (its sums of the same products in the
+/// same order; its multiplications by −1 are negations).
+fn lane_product(l: [Vec4; 4], r: [Vec4; 4]) -> [Vec4; 4] {
+    let ([lx, ly, lz, lw], [rx, ry, rz, rw]) = (l, r);
+    [
+        (lx * rw + lw * rx) + (ly * rz - lz * ry),
+        (lw * ry - lx * rz) + (lz * rx + ly * rw),
+        (lx * ry + lw * rz) + (lz * rw - ly * rx),
+        (lw * rw - lx * rx) + (-(lz * rz) - ly * ry),
+    ]
 }
 
 /// The handshape of `shaping` and the wrist and orientation of `moving`, joined in parallel
@@ -2423,6 +2464,32 @@ fn targets_split(m: &Motion) -> bool {
 mod tests {
     use super::*;
     use signcast_clip::Interpolate;
+
+    /// A parallel part's finger change added four joints at a time is bit for bit what the
+    /// two quaternion products per joint give, for every count of joints.
+    #[test]
+    fn finger_changes_in_lanes_are_the_products_bit_for_bit() {
+        let q = |k: usize| {
+            let k = k as f32;
+            Quat::from_euler(glam::EulerRot::XYZ, 0.3 * k - 1.0, 0.7 - 0.2 * k, 0.11 * k)
+        };
+        for n in 0..11 {
+            let part: Vec<Quat> = (0..n).map(|k| q(k + 3)).collect();
+            let start: Vec<Quat> = (0..n).map(|k| q(2 * k + 1)).collect();
+            let mut out: Vec<Quat> = (0..n).map(|k| q(5 * k)).collect();
+            let want: Vec<Quat> = out
+                .iter()
+                .zip(&part)
+                .zip(&start)
+                .map(|((f, p), s)| (*p * s.inverse()) * *f)
+                .collect();
+            add_change(&mut out, &part, &start);
+            let bits = |v: &[Quat]| -> Vec<[u32; 4]> {
+                v.iter().map(|q| q.to_array().map(f32::to_bits)).collect()
+            };
+            assert_eq!(bits(&out), bits(&want), "{n} joints");
+        }
+    }
 
     /// The palm site spelt out once per hand is the one `with_side` makes of [`PALM`].
     #[test]
