@@ -305,8 +305,8 @@ fn key(
             }
             at[h] = pose.wrist;
         }
-        for (k, &j) in driven.iter().enumerate() {
-            keys[k * nt + i] = local[j];
+        for (row, &j) in keys.chunks_exact_mut(nt).zip(driven) {
+            row[i] = local[j];
         }
         wrists.push(at);
     }
