@@ -283,25 +283,22 @@ fn key(
     let mut arms = [Hand::Dominant, Hand::Nondominant].map(|h| crate::ik::Held::new(*rig.arm(h)));
     for (i, &t) in source.iter().enumerate().skip(reused) {
         let mut at = [Vec3::ZERO; 2];
-        for hand in [Hand::Dominant, Hand::Nondominant] {
-            let h = hand.index();
-            let pose = &mut poses[h];
-            let change = motion::eval_items_keyed(
-                &tl.hands[h],
-                t,
-                &rig.wait[h],
-                pose,
-                &mut pool,
-                &mut cursors[h],
-            );
+        // Each hand's state by reference (indexing the arrays by hand made the loop pick
+        // between both hands' fields at every access).
+        let hands = poses
+            .iter_mut()
+            .zip(&mut cursors)
+            .zip(&mut arms)
+            .zip(&mut fingers);
+        for (h, (((pose, cursor), arm), fingers)) in hands.enumerate() {
+            let change =
+                motion::eval_items_keyed(&tl.hands[h], t, &rig.wait[h], pose, &mut pool, cursor);
             // Where nothing changed, `local` and the finger keys hold this key already.
             if change != KeyChange::None {
-                arms[h]
-                    .solve(pose.wrist, pose.rot)
-                    .set(&sk.arms[h], &mut local);
+                arm.solve(pose.wrist, pose.rot).set(&sk.arms[h], &mut local);
             }
             if change == KeyChange::HandAndFingers {
-                fingers[h].push(i, &pose.fingers);
+                fingers.push(i, &pose.fingers);
             }
             at[h] = pose.wrist;
         }
