@@ -308,7 +308,17 @@ impl Item {
     /// `pool` holds spare poses for parallel parts, so that nested items allocate nothing
     /// once it is warm. Without `fingers`, `out.fingers` is left as it is (the caller knows
     /// they have not changed, or does not need them).
+    #[inline]
     fn eval_in(&self, t: f32, out: &mut HandPose, pool: &mut Vec<HandPose>, fingers: bool) {
+        match self {
+            Item::Stroke(s) => s.eval_in(t, out, fingers),
+            _ => self.eval_combined(t, out, pool, fingers),
+        }
+    }
+
+    /// [`Item::eval_in`] of a parallel group or a replay, apart from a stroke's so that a
+    /// stroke (most keys) is not evaluated through this larger function's entry and exit.
+    fn eval_combined(&self, t: f32, out: &mut HandPose, pool: &mut Vec<HandPose>, fingers: bool) {
         match self {
             Item::Stroke(s) => s.eval_in(t, out, fingers),
             Item::Replayed {
