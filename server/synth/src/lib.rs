@@ -33,6 +33,7 @@ pub mod skeleton;
 pub mod testing;
 pub mod timing;
 
+use glam::{Quat, Vec3};
 use signcast_avatar::Avatar;
 use signcast_avatar::asd::Asd;
 use signcast_avatar::config::Config;
@@ -173,6 +174,8 @@ pub struct Rig {
     pub nonmanuals: Option<nonmanual::NonmanualRig>,
     /// Each arm's IK constants (from `sk`, `rest` and `reach`), made once for every clip.
     arms: [ik::Prepared; 2],
+    /// Each hand's neutral orientation and lean (from `sk`), for every sign's turns.
+    neutral: [(Quat, Vec3); 2],
 }
 
 /// Borrowed parts of a rig being built (for the wait posture).
@@ -190,6 +193,12 @@ impl Rig {
     /// The IK constants of `hand`'s arm.
     pub fn arm(&self, hand: Hand) -> &ik::Prepared {
         &self.arms[hand.index()]
+    }
+
+    /// `hand`'s neutral orientation, from which its turns are seen, and the lean of its half
+    /// turns ([`motion::Item::turn_from`]).
+    pub fn neutral(&self, hand: Hand) -> (Quat, Vec3) {
+        self.neutral[hand.index()]
     }
 
     /// The rig's parts, borrowed (what a [`motion::Planner`] plans with).
@@ -247,8 +256,11 @@ impl Rig {
         let wait = sequence::wait_posture(&parts, settings.wait.as_ref());
         let arms = [Hand::Dominant, Hand::Nondominant]
             .map(|h| ik::Prepared::new(&sk, &rest, &settings.reach, h));
+        let neutral =
+            [Hand::Dominant, Hand::Nondominant].map(|h| sequence::neutral_rotation(&sk, h));
         Ok(Rig {
             arms,
+            neutral,
             rest,
             space,
             timing: settings.timing,

@@ -13,7 +13,7 @@ use crate::fingers::FingerShaper;
 use crate::location::{self, HandPoint, Target};
 use crate::motion::{self, Item, Path, Planner, State, Stroke};
 use crate::posture::{self, HandPose};
-use crate::skeleton::Hand;
+use crate::skeleton::{Hand, Skeleton};
 use crate::timing::Profile;
 use crate::{Rig, SynthError};
 
@@ -78,7 +78,7 @@ pub fn plan_sign(
         t = plan.end;
     }
     for (items, hand) in out.iter_mut().zip([Hand::Dominant, Hand::Nondominant]) {
-        let (neutral, lean) = neutral_rotation(rig, hand);
+        let (neutral, lean) = rig.neutral(hand);
         items.iter_mut().for_each(|i| i.turn_from(neutral, lean));
     }
     let [a, b] = out;
@@ -843,13 +843,13 @@ fn other_arm_site(rig: &Rig, b: &BodyLocation, pose: &HandPose) -> Option<Vec3> 
 /// The hand's neutral orientation, from which its turns are seen ([`Item::turn_from`]): the
 /// fingers out, the palm facing the body's middle (the thumb up); and the way the axis of a
 /// half turn from it leans: up, else forwards, mirrored for the other hand (an axis mirrors
-/// as (x, −y, −z)).
-fn neutral_rotation(rig: &Rig, hand: Hand) -> (Quat, Vec3) {
+/// as (x, −y, −z)). It depends on the skeleton alone: the [`Rig`] keeps it.
+pub(crate) fn neutral_rotation(sk: &Skeleton, hand: Hand) -> (Quat, Vec3) {
     let (middle, lean) = match hand {
         Hand::Dominant => (Vec3::X, Vec3::new(0.0, 1.0, 0.1)),
         Hand::Nondominant => (Vec3::NEG_X, Vec3::new(0.0, -1.0, -0.1)),
     };
-    let palm_local = rig.sk.arms[hand.index()].palm_local;
+    let palm_local = sk.arms[hand.index()].palm_local;
     (
         crate::orientation::hand_rotation(Vec3::Z, middle, palm_local),
         lean,
