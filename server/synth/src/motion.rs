@@ -2094,14 +2094,7 @@ impl Planner<'_> {
     /// How far the hand reaches along `dir` from its wrist (the largest projection of any of
     /// its sites, the wrist itself included), with the given rotation and finger rotations.
     pub fn reach_along(&self, rot: Quat, fingers: &[Quat], dir: Vec3) -> f32 {
-        let arm = &self.sk.arms[self.hand.index()];
-        let mut local = self.sk.bind.clone();
-        for (&j, &q) in arm.fingers.iter().zip(fingers) {
-            if let Some(slot) = local.get_mut(j) {
-                *slot = q;
-            }
-        }
-        let mut frames = crate::skeleton::FramesIn::new(self.sk, &local, arm.wrist);
+        let frames = self.sk.finger_frames(self.hand, fingers);
         // A site at `off` in a joint's frame (r, t) projects to t · d + off · (r⁻¹ d), d the
         // direction in the wrist frame: one rotation per joint, a dot product per site.
         let dir_wrist = rot.inverse() * dir;
@@ -2109,7 +2102,10 @@ impl Planner<'_> {
             .hand_sites(self.hand)
             .chunk_by(|a, b| a.0 == b.0)
             .filter_map(|group| {
-                let (r, t) = frames.frame(group.first()?.0)?;
+                let (r, t) = match group.first()?.0 {
+                    Some(k) => *frames.get(k)?,
+                    None => (Quat::IDENTITY, Vec3::ZERO),
+                };
                 let d = r.inverse() * dir_wrist;
                 let base = t.dot(dir_wrist);
                 // One `maxss` per site, where `f32::max` would add a NaN test to each (a NaN

@@ -60,6 +60,9 @@ pub struct Arm {
     pub palm_local: Vec3,
     /// The finger joints below the wrist (metacarpals, digits), in skeleton order.
     pub fingers: Vec<usize>,
+    /// For each of `fingers`, the place in `fingers` of its parent (`None`: the wrist); a
+    /// parent comes before its children, as in asd.xml.
+    finger_parents: Vec<Option<usize>>,
 }
 
 /// Skeleton, sites and arms, in metres.
@@ -73,9 +76,10 @@ pub struct Skeleton {
     /// Bind-pose local rotations.
     pub bind: Vec<Quat>,
     sites: HashMap<String, (usize, Vec3)>,
-    /// Each hand's sites (`H-R…` / `H-L…`, by [`Hand::index`]) as (owner joint, offset),
-    /// in name order: planning measures the hand's reach over them many times per sign.
-    hand_sites: [Vec<(usize, Vec3)>; 2],
+    /// Each hand's sites (`H-R…` / `H-L…`, by [`Hand::index`]) as (owner's place in the arm's
+    /// `fingers`, `None` for the wrist; offset), in that order and then name order: planning
+    /// measures the hand's reach over them many times per sign.
+    hand_sites: [Vec<(Option<usize>, Vec3)>; 2],
     index: HashMap<String, usize>,
     pub arms: [Arm; 2],
 }
@@ -116,19 +120,29 @@ impl Skeleton {
             index,
             arms: [placeholder_arm(), placeholder_arm()],
         };
-        for hand in [Hand::Dominant, Hand::Nondominant] {
-            let prefix = format!("H-{}", hand.letter());
-            let mut sites: Vec<(usize, Vec3)> = sk
-                .site_names(&prefix)
-                .iter()
-                .filter_map(|n| sk.site(n))
-                .collect();
-            sites.sort_by_key(|&(j, _)| j);
-            sk.hand_sites[hand.index()] = sites;
-        }
         let world = sk.world(&sk.bind);
         for hand in [Hand::Dominant, Hand::Nondominant] {
             sk.arms[hand.index()] = sk.build_arm(hand, &world)?;
+        }
+        for hand in [Hand::Dominant, Hand::Nondominant] {
+            let arm = &sk.arms[hand.index()];
+            // A site on no joint of the hand has no place in its frames and is left out.
+            let owner = |j: usize| {
+                if j == arm.wrist {
+                    Some(None)
+                } else {
+                    arm.fingers.iter().position(|&f| f == j).map(Some)
+                }
+            };
+            let prefix = format!("H-{}", hand.letter());
+            let mut sites: Vec<(Option<usize>, Vec3)> = sk
+                .site_names(&prefix)
+                .iter()
+                .filter_map(|n| sk.site(n))
+                .filter_map(|(j, off)| Some((owner(j)?, off)))
+                .collect();
+            sites.sort_by_key(|&(k, _)| k);
+            sk.hand_sites[hand.index()] = sites;
         }
         Ok(sk)
     }
@@ -172,8 +186,15 @@ impl Skeleton {
         } else {
             palm_local
         };
-        let fingers = (0..self.names.len())
+        let fingers: Vec<usize> = (0..self.names.len())
             .filter(|&j| j != wrist && self.is_below(j, wrist))
+            .collect();
+        let finger_parents = fingers
+            .iter()
+            .map(|&j| {
+                let p = self.parents[j]?;
+                fingers.iter().position(|&f| f == p)
+            })
             .collect();
         Ok(Arm {
             clavicle,
@@ -186,6 +207,7 @@ impl Skeleton {
             hinge_lower,
             palm_local,
             fingers,
+            finger_parents,
         })
     }
 
@@ -212,10 +234,30 @@ impl Skeleton {
         v
     }
 
-    /// The sites of `hand` (names starting `H-` and its letter) as (owner joint, offset),
-    /// grouped by owner joint (in joint order, then name order).
-    pub fn hand_sites(&self, hand: Hand) -> &[(usize, Vec3)] {
+    /// The sites of `hand` (names starting `H-` and its letter) as (owner, offset), grouped
+    /// by owner: its place in [`Arm::fingers`] and [`Skeleton::finger_frames`], `None` for the
+    /// wrist (in joint order, then name order).
+    pub fn hand_sites(&self, hand: Hand) -> &[(Option<usize>, Vec3)] {
         &self.hand_sites[hand.index()]
+    }
+
+    /// Rotation and origin of each of `hand`'s finger joints' frames in its wrist's, in the
+    /// order of [`Arm::fingers`], posed by `fingers` (in that order; the bind pose past its
+    /// end): one pass down the hand, each parent's frame made before its children's (a hand
+    /// has about a hundred sites on a score of joints: walking each site's chain on its own
+    /// cost seven times as much; a memo by joint filled on demand, read through a copy of the
+    /// bind pose, cost 600 instructions more per call).
+    pub fn finger_frames(&self, hand: Hand, fingers: &[Quat]) -> Vec<(Quat, Vec3)> {
+        let arm = &self.arms[hand.index()];
+        let mut frames: Vec<(Quat, Vec3)> = Vec::with_capacity(arm.fingers.len());
+        for (k, (&j, &parent)) in arm.fingers.iter().zip(&arm.finger_parents).enumerate() {
+            let q = fingers.get(k).copied().unwrap_or(self.bind[j]);
+            let (rp, tp) = parent
+                .and_then(|p| frames.get(p).copied())
+                .unwrap_or((Quat::IDENTITY, Vec3::ZERO));
+            frames.push((rp * q, tp + rp * self.offsets[j]));
+        }
+        frames
     }
 
     /// True when `j` lies below `ancestor` in the joint tree.
@@ -284,46 +326,6 @@ impl Skeleton {
     }
 }
 
-/// Frames of joints relative to an ancestor joint (`root`), with the joints in between posed by
-/// `local`, each worked out once: a hand has about a hundred sites on a score of joints, and
-/// walking every site's chain on its own cost seven times as much.
-#[derive(Debug)]
-pub struct FramesIn<'a> {
-    sk: &'a Skeleton,
-    local: &'a [Quat],
-    root: usize,
-    /// Rotation and origin of each joint's frame in `root`'s, once known.
-    memo: Vec<Option<(Quat, Vec3)>>,
-}
-
-impl<'a> FramesIn<'a> {
-    pub fn new(sk: &'a Skeleton, local: &'a [Quat], root: usize) -> Self {
-        Self {
-            sk,
-            local,
-            root,
-            memo: vec![None; sk.parents.len()],
-        }
-    }
-
-    /// Rotation and origin of joint `j`'s frame in `root`'s; `None` when `j` is not below
-    /// `root`.
-    pub fn frame(&mut self, j: usize) -> Option<(Quat, Vec3)> {
-        if j == self.root {
-            return Some((Quat::IDENTITY, Vec3::ZERO));
-        }
-        if let Some(f) = self.memo.get(j).copied().flatten() {
-            return Some(f);
-        }
-        let parent = self.sk.parents.get(j).copied().flatten()?;
-        let (rp, tp) = self.frame(parent)?;
-        let q = self.local.get(j).copied().unwrap_or(self.sk.bind[j]);
-        let f = (rp * q, tp + rp * self.sk.offsets[j]);
-        self.memo[j] = Some(f);
-        Some(f)
-    }
-}
-
 fn placeholder_arm() -> Arm {
     Arm {
         clavicle: 0,
@@ -336,6 +338,7 @@ fn placeholder_arm() -> Arm {
         hinge_lower: Vec3::Z,
         palm_local: Vec3::NEG_Y,
         fingers: Vec::new(),
+        finger_parents: Vec::new(),
     }
 }
 
@@ -343,28 +346,30 @@ fn placeholder_arm() -> Arm {
 mod tests {
     use super::*;
 
-    /// The memoised frames give every hand site where walking its own chain does, with the
-    /// fingers bent (so that the shared frames matter), and nothing for a joint outside the
-    /// hand.
+    /// The finger frames give every hand site where walking its own chain does, with the
+    /// fingers bent (so that the shared frames matter).
     #[test]
-    fn frames_in_the_wrist_agree_with_each_sites_own_chain() {
+    fn finger_frames_agree_with_each_sites_own_chain() {
         let sk = crate::testing::tiny_skeleton();
         for hand in [Hand::Dominant, Hand::Nondominant] {
             let arm = &sk.arms[hand.index()];
+            let bent: Vec<Quat> = (0..arm.fingers.len())
+                .map(|k| Quat::from_rotation_z(0.3 + 0.1 * k as f32))
+                .collect();
             let mut local = sk.bind.clone();
-            for (k, &j) in arm.fingers.iter().enumerate() {
-                local[j] = Quat::from_rotation_z(0.3 + 0.1 * k as f32);
+            for (&j, &q) in arm.fingers.iter().zip(&bent) {
+                local[j] = q;
             }
             let sites = sk.hand_sites(hand);
             assert!(!sites.is_empty(), "the test skeleton has hand sites");
-            let mut frames = FramesIn::new(&sk, &local, arm.wrist);
-            for &(j, off) in sites {
+            let frames = sk.finger_frames(hand, &bent);
+            for &(k, off) in sites {
+                let j = k.map_or(arm.wrist, |k| arm.fingers[k]);
                 let walked = sk.point_in_frame(&local, arm.wrist, j, off).unwrap();
-                let (r, t) = frames.frame(j).unwrap();
+                let (r, t) = k.map_or((Quat::IDENTITY, Vec3::ZERO), |k| frames[k]);
                 let shared = t + r * off;
                 assert!((walked - shared).length() < 1e-6, "{walked} vs {shared}");
             }
-            assert_eq!(frames.frame(arm.upper), None);
         }
     }
 }
