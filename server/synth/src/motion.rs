@@ -2100,22 +2100,19 @@ impl Planner<'_> {
         let dir_wrist = rot.inverse() * dir;
         self.sk
             .hand_sites(self.hand)
-            .chunk_by(|a, b| a.0 == b.0)
-            .filter_map(|group| {
-                let (r, t) = match group.first()?.0 {
-                    Some(k) => *frames.get(k)?,
-                    None => (Quat::IDENTITY, Vec3::ZERO),
-                };
+            .iter()
+            .map(|(k, offsets)| {
+                let (r, t) = k
+                    .and_then(|k| frames.get(k).copied())
+                    .unwrap_or((Quat::IDENTITY, Vec3::ZERO));
                 let d = r.inverse() * dir_wrist;
                 let base = t.dot(dir_wrist);
                 // One `maxss` per site, where `f32::max` would add a NaN test to each (a NaN
                 // is passed over either way).
-                Some(
-                    group
-                        .iter()
-                        .map(|&(_, off)| base + off.dot(d))
-                        .fold(f32::MIN, |far, v| if v > far { v } else { far }),
-                )
+                offsets
+                    .iter()
+                    .map(|&off| base + off.dot(d))
+                    .fold(f32::MIN, |far, v| if v > far { v } else { far })
             })
             .fold(0.0_f32, f32::max)
     }

@@ -76,10 +76,10 @@ pub struct Skeleton {
     /// Bind-pose local rotations.
     pub bind: Vec<Quat>,
     sites: HashMap<String, (usize, Vec3)>,
-    /// Each hand's sites (`H-R…` / `H-L…`, by [`Hand::index`]) as (owner's place in the arm's
-    /// `fingers`, `None` for the wrist; offset), in that order and then name order: planning
-    /// measures the hand's reach over them many times per sign.
-    hand_sites: [Vec<(Option<usize>, Vec3)>; 2],
+    /// Each hand's sites (`H-R…` / `H-L…`, by [`Hand::index`]) grouped by owner: its place in
+    /// the arm's `fingers` (`None` for the wrist) and the offsets of its sites, in that order
+    /// and then name order: planning measures the hand's reach over them many times per sign.
+    hand_sites: [Vec<(Option<usize>, Vec<Vec3>)>; 2],
     index: HashMap<String, usize>,
     pub arms: [Arm; 2],
 }
@@ -142,7 +142,10 @@ impl Skeleton {
                 .filter_map(|(j, off)| Some((owner(j)?, off)))
                 .collect();
             sites.sort_by_key(|&(k, _)| k);
-            sk.hand_sites[hand.index()] = sites;
+            sk.hand_sites[hand.index()] = sites
+                .chunk_by(|a, b| a.0 == b.0)
+                .map(|group| (group[0].0, group.iter().map(|&(_, off)| off).collect()))
+                .collect();
         }
         Ok(sk)
     }
@@ -234,10 +237,10 @@ impl Skeleton {
         v
     }
 
-    /// The sites of `hand` (names starting `H-` and its letter) as (owner, offset), grouped
-    /// by owner: its place in [`Arm::fingers`] and [`Skeleton::finger_frames`], `None` for the
-    /// wrist (in joint order, then name order).
-    pub fn hand_sites(&self, hand: Hand) -> &[(Option<usize>, Vec3)] {
+    /// The sites of `hand` (names starting `H-` and its letter) grouped by owner: its place in
+    /// [`Arm::fingers`] and [`Skeleton::finger_frames`] (`None` for the wrist), and the sites'
+    /// offsets (in joint order, then name order).
+    pub fn hand_sites(&self, hand: Hand) -> &[(Option<usize>, Vec<Vec3>)] {
         &self.hand_sites[hand.index()]
     }
 
@@ -363,12 +366,14 @@ mod tests {
             let sites = sk.hand_sites(hand);
             assert!(!sites.is_empty(), "the test skeleton has hand sites");
             let frames = sk.finger_frames(hand, &bent);
-            for &(k, off) in sites {
+            for (k, offsets) in sites {
                 let j = k.map_or(arm.wrist, |k| arm.fingers[k]);
-                let walked = sk.point_in_frame(&local, arm.wrist, j, off).unwrap();
                 let (r, t) = k.map_or((Quat::IDENTITY, Vec3::ZERO), |k| frames[k]);
-                let shared = t + r * off;
-                assert!((walked - shared).length() < 1e-6, "{walked} vs {shared}");
+                for &off in offsets {
+                    let walked = sk.point_in_frame(&local, arm.wrist, j, off).unwrap();
+                    let shared = t + r * off;
+                    assert!((walked - shared).length() < 1e-6, "{walked} vs {shared}");
+                }
             }
         }
     }
