@@ -2165,8 +2165,8 @@ fn sites_local<S: AsRef<str>>(sk: &Skeleton, hand: Hand, fingers: &[Quat], names
     for name in names {
         // The palm, the site most asked for, is not spelt out again each time.
         let p = match name.as_ref() {
-            PALM => site_in_wrist(sk, hand, fingers, palm_site(hand)),
-            name => location::with_side(name, hand, |site| site_in_wrist(sk, hand, fingers, site)),
+            PALM => sk.site_in_wrist(hand, fingers, palm_site(hand)),
+            name => location::with_side(name, hand, |site| sk.site_in_wrist(hand, fingers, site)),
         };
         if let Some(p) = p {
             sum += p;
@@ -2177,23 +2177,6 @@ fn sites_local<S: AsRef<str>>(sk: &Skeleton, hand: Hand, fingers: &[Quat], names
         return Vec3::ZERO;
     }
     sum / n as f32
-}
-
-/// A site of `hand` in its wrist frame, the finger joints posed by `fingers` and the others in
-/// bind pose: [`Skeleton::site_in_frame`] without building a whole pose for the few joints on
-/// the site's chain.
-fn site_in_wrist(sk: &Skeleton, hand: Hand, fingers: &[Quat], name: &str) -> Option<Vec3> {
-    let arm = &sk.arms[hand.index()];
-    let (mut j, mut p) = sk.site(name)?;
-    while j != arm.wrist {
-        let q = match arm.fingers.iter().zip(fingers).find(|(f, _)| **f == j) {
-            Some((_, q)) => *q,
-            None => *sk.bind.get(j)?,
-        };
-        p = *sk.offsets.get(j)? + q * p;
-        j = (*sk.parents.get(j)?)?;
-    }
-    Some(p)
 }
 
 /// The handshape's own contact point: the index tip for pointing shapes, between thumb and

@@ -63,6 +63,8 @@ pub struct Arm {
     /// For each of `fingers`, the place in `fingers` of its parent (`None`: the wrist); a
     /// parent comes before its children, as in asd.xml.
     finger_parents: Vec<Option<usize>>,
+    /// For each joint of the skeleton, its place in `fingers` (`None`: not a finger joint).
+    finger_place: Vec<Option<usize>>,
 }
 
 /// Skeleton, sites and arms, in metres.
@@ -131,7 +133,7 @@ impl Skeleton {
                 if j == arm.wrist {
                     Some(None)
                 } else {
-                    arm.fingers.iter().position(|&f| f == j).map(Some)
+                    arm.finger_place[j].map(Some)
                 }
             };
             let prefix = format!("H-{}", hand.letter());
@@ -192,12 +194,13 @@ impl Skeleton {
         let fingers: Vec<usize> = (0..self.names.len())
             .filter(|&j| j != wrist && self.is_below(j, wrist))
             .collect();
+        let mut finger_place = vec![None; self.names.len()];
+        for (k, &j) in fingers.iter().enumerate() {
+            finger_place[j] = Some(k);
+        }
         let finger_parents = fingers
             .iter()
-            .map(|&j| {
-                let p = self.parents[j]?;
-                fingers.iter().position(|&f| f == p)
-            })
+            .map(|&j| finger_place[self.parents[j]?])
             .collect();
         Ok(Arm {
             clavicle,
@@ -211,6 +214,7 @@ impl Skeleton {
             palm_local,
             fingers,
             finger_parents,
+            finger_place,
         })
     }
 
@@ -298,6 +302,26 @@ impl Skeleton {
         w
     }
 
+    /// A site of `hand` in its wrist's frame, the finger joints posed by `fingers` (in the
+    /// order of [`Arm::fingers`]; the bind pose past its end); `None` for a site off the hand.
+    /// The chain is walked by the joints' places in the fingers, not searched for them.
+    pub fn site_in_wrist(&self, hand: Hand, fingers: &[Quat], name: &str) -> Option<Vec3> {
+        let arm = &self.arms[hand.index()];
+        let (j, mut p) = self.site(name)?;
+        let mut at = if j == arm.wrist {
+            None
+        } else {
+            Some((*arm.finger_place.get(j)?)?)
+        };
+        while let Some(k) = at {
+            let j = arm.fingers[k];
+            let q = fingers.get(k).copied().unwrap_or(self.bind[j]);
+            p = self.offsets[j] + q * p;
+            at = arm.finger_parents[k];
+        }
+        Some(p)
+    }
+
     /// World position of a site in a posed world.
     pub fn site_world(&self, world: &World, name: &str) -> Option<Vec3> {
         let (j, off) = self.site(name)?;
@@ -342,6 +366,7 @@ fn placeholder_arm() -> Arm {
         palm_local: Vec3::NEG_Y,
         fingers: Vec::new(),
         finger_parents: Vec::new(),
+        finger_place: Vec::new(),
     }
 }
 
