@@ -244,10 +244,14 @@ impl Rig {
             } else {
                 0.0
             };
-            let in_hand = Quat::from_rotation_y(-fan)
-                * Quat::from_rotation_z(b1)
-                * Quat::from_rotation_y(-splay)
-                * Quat::from_rotation_x(twist);
+            // No fan (most fingers) turns by (0, ∓0, 0, 1), whose product with the bend is the
+            // bend bit for bit: the turn is left out, and with it a sine and a product.
+            let fanned = if fan != 0.0 {
+                Quat::from_rotation_y(-fan) * Quat::from_rotation_z(b1)
+            } else {
+                Quat::from_rotation_z(b1)
+            };
+            let in_hand = fanned * Quat::from_rotation_y(-splay) * Quat::from_rotation_x(twist);
             let base = geo.parent_hand * in_hand * hand_inv;
             let hinge = |b: f32| (geo.hinge * Quat::from_rotation_z(b) * geo.hinge_inv).normalize();
             let mid = hinge(b2);
