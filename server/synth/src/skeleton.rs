@@ -2,6 +2,7 @@
 //! the named sites, and the two arms (clavicle to fingertips) that synthesis drives.
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 use glam::{Quat, Vec3};
 use signcast_avatar::asd::Asd;
@@ -77,13 +78,40 @@ pub struct Skeleton {
     pub offsets: Vec<Vec3>,
     /// Bind-pose local rotations.
     pub bind: Vec<Quat>,
-    sites: HashMap<String, (usize, Vec3)>,
+    sites: NameMap<(usize, Vec3)>,
     /// Each hand's sites (`H-R…` / `H-L…`, by [`Hand::index`]) grouped by owner: its place in
     /// the arm's `fingers` (`None` for the wrist) and the offsets of its sites, in that order
     /// and then name order: planning measures the hand's reach over them many times per sign.
     hand_sites: [Vec<(Option<usize>, Vec<Vec3>)>; 2],
-    index: HashMap<String, usize>,
+    index: NameMap<usize>,
     pub arms: [Arm; 2],
+}
+
+/// Joint and site names by name: a few bytes of the avatar's own files, looked up many times
+/// per sign, which FNV-1a hashes in a few instructions a byte where SipHash's guard against
+/// chosen keys costs about a hundred a lookup.
+type NameMap<V> = HashMap<String, V, BuildHasherDefault<Fnv>>;
+
+/// The 64-bit FNV-1a hash.
+#[derive(Debug, Clone, Copy)]
+struct Fnv(u64);
+
+impl Default for Fnv {
+    fn default() -> Self {
+        Fnv(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl Hasher for Fnv {
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
+    }
 }
 
 /// World rotation and position of every joint.
@@ -102,12 +130,12 @@ impl Skeleton {
         let parents: Vec<Option<usize>> = asd.joints.iter().map(|j| j.parent).collect();
         let offsets: Vec<Vec3> = asd.joints.iter().map(|j| j.position * s).collect();
         let bind: Vec<Quat> = asd.joints.iter().map(|j| j.rotation.normalize()).collect();
-        let index: HashMap<String, usize> = names
+        let index: NameMap<usize> = names
             .iter()
             .enumerate()
             .map(|(i, n)| (n.to_string(), i))
             .collect();
-        let sites: HashMap<String, (usize, Vec3)> = asd
+        let sites: NameMap<(usize, Vec3)> = asd
             .sites
             .iter()
             .map(|x| (x.name.clone(), (x.joint, x.position * s)))
