@@ -230,15 +230,17 @@ impl Rig {
             let flat = lim.flatsplay.unwrap_or(0.0);
             let fist = lim.fistsplay.unwrap_or(flat);
             let fist_twist = lim.fisttwist.unwrap_or(0.0);
-            // A finger without fist twist (anna's middle and ring) has no bulge, and no sine
-            // to work out for it.
-            let bulge = if fist_twist != 0.0 {
-                TWIST_SPLAY * fist_twist * (2.0 * b1).sin()
+            // A finger without fist twist (anna's middle and ring) neither bulges nor twists as
+            // it bends: no sine and no twist curve to work out for it.
+            let (bulge, twist) = if fist_twist != 0.0 {
+                (
+                    TWIST_SPLAY * fist_twist * (2.0 * b1).sin(),
+                    geo.twist0 - 2.0 * fist_twist * twist_curve(x),
+                )
             } else {
-                0.0
+                (0.0, geo.twist0)
             };
             let splay = flat + (fist - flat) * x + bulge;
-            let twist = geo.twist0 - 2.0 * fist_twist * twist_curve(x);
             let fan = if f[3] != 0.0 {
                 let i = spread_before;
                 spread_before += 1;
