@@ -28,7 +28,11 @@ fn run(args: &[&str], stdin: &[u8]) -> std::process::Output {
     // A run that fails before reading its input (a bad avatar folder) may close the pipe
     // first: the write then meets a broken pipe, which is not the test's failure.
     if let Err(e) = child.stdin.take().unwrap().write_all(stdin) {
-        assert_eq!(e.kind(), std::io::ErrorKind::BrokenPipe, "writing stdin: {e}");
+        assert_eq!(
+            e.kind(),
+            std::io::ErrorKind::BrokenPipe,
+            "writing stdin: {e}"
+        );
     }
     child.wait_with_output().unwrap()
 }

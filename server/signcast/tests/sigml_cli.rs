@@ -31,7 +31,11 @@ fn signcast(args: &[&str], stdin: Option<&str>) -> Output {
     // A run refused before it reads its input may close the pipe first (a broken pipe here
     // is not the test's failure; what the run printed and returned is).
     if let Err(e) = input.write_all(stdin.unwrap_or("").as_bytes()) {
-        assert_eq!(e.kind(), std::io::ErrorKind::BrokenPipe, "writing stdin: {e}");
+        assert_eq!(
+            e.kind(),
+            std::io::ErrorKind::BrokenPipe,
+            "writing stdin: {e}"
+        );
     }
     drop(input);
     child.wait_with_output().unwrap()

@@ -2,7 +2,6 @@
 //! the named sites, and the two arms (clavicle to fingertips) that synthesis drives.
 
 use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
 
 use glam::{Quat, Vec3};
 use signcast_avatar::asd::Asd;
@@ -90,29 +89,7 @@ pub struct Skeleton {
 /// Joint and site names by name: a few bytes of the avatar's own files, looked up many times
 /// per sign, which FNV-1a hashes in a few instructions a byte where SipHash's guard against
 /// chosen keys costs about a hundred a lookup.
-type NameMap<V> = HashMap<String, V, BuildHasherDefault<Fnv>>;
-
-/// The 64-bit FNV-1a hash.
-#[derive(Debug, Clone, Copy)]
-struct Fnv(u64);
-
-impl Default for Fnv {
-    fn default() -> Self {
-        Fnv(0xcbf2_9ce4_8422_2325)
-    }
-}
-
-impl Hasher for Fnv {
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    }
-
-    fn finish(&self) -> u64 {
-        self.0
-    }
-}
+type NameMap<V> = HashMap<String, V, fnv::FnvBuildHasher>;
 
 /// World rotation and position of every joint.
 #[derive(Debug, Clone, Default)]
