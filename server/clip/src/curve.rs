@@ -191,9 +191,12 @@ pub(crate) struct Playhead<'a, T> {
     values: &'a [T],
     /// Index of the first key after the current time.
     next: usize,
-    /// The segment's key times (−∞ before the first key, +∞ after the last).
-    start: f32,
+    /// That key's time (+∞ after the last key). The segment's start is read from `times` when
+    /// it interpolates, not kept: a step onto a key then writes one time less.
     until: f32,
+    /// The value at `until` (the last key's after it), at hand: a step onto that key reads
+    /// it here, with no index into `values` to check.
+    b: T,
     held: bool,
 }
 
@@ -204,8 +207,8 @@ impl<'a, T: Interpolate> Playhead<'a, T> {
             times: curve.times(),
             values: curve.values(),
             next: 0,
-            start: f32::NEG_INFINITY,
             until: f32::NEG_INFINITY,
+            b: curve.first,
             held: true,
         };
         let v = head.enter(t);
@@ -225,12 +228,14 @@ impl<'a, T: Interpolate> Playhead<'a, T> {
         // Frames at the key rate land on the next key: one segment on, its first key read
         // back (what `enter` finds, without the search).
         let next = self.next + 1;
-        if t == self.until && next < self.times.len().min(self.values.len()) {
-            let a = self.values[self.next];
+        if t == self.until
+            && let (Some(&until), Some(&b)) = (self.times.get(next), self.values.get(next))
+        {
+            let a = self.b;
             self.next = next;
-            self.start = t;
-            self.until = self.times[next];
-            self.held = a == self.values[next];
+            self.until = until;
+            self.b = b;
+            self.held = a == b;
             return Some(a);
         }
         Some(self.enter(t))
@@ -244,29 +249,29 @@ impl<'a, T: Interpolate> Playhead<'a, T> {
             self.next += 1;
         }
         if self.next == 0 || n <= 1 {
-            self.start = f32::NEG_INFINITY;
             self.until = if n <= 1 { f32::INFINITY } else { times[0] };
             self.held = true;
+            self.b = values[0];
             return values[0];
         }
         if self.next >= n {
-            self.start = times[n - 1];
             self.until = f32::INFINITY;
             self.held = true;
+            self.b = values[n - 1];
             return values[n - 1];
         }
-        self.start = times[self.next - 1];
         self.until = times[self.next];
-        self.held = values[self.next - 1] == values[self.next];
+        self.b = values[self.next];
+        self.held = values[self.next - 1] == self.b;
         self.between(t)
     }
 
     fn between(&self, t: f32) -> T {
         on_segment(
-            self.start,
+            self.times[self.next - 1],
             self.until,
             self.values[self.next - 1],
-            self.values[self.next],
+            self.b,
             t,
         )
     }
