@@ -208,19 +208,7 @@ impl<'a> Frames<'a> {
             || pose.rotations.len() != bones.len()
             || pose.morph_weights.len() != morphs.len();
         if whole {
-            pose.rotations.clear();
-            self.bone_heads.clear();
-            self.bone_heads.reserve(bones.len());
-            for (i, b) in bones.iter().enumerate() {
-                pose.rotations
-                    .push(start(&b.rotation, t, i, &mut self.bone_heads));
-            }
-            pose.morph_weights.clear();
-            self.morph_heads.clear();
-            for (i, m) in morphs.iter().enumerate() {
-                pose.morph_weights
-                    .push(start(&m.weight, t, i, &mut self.morph_heads));
-            }
+            self.start_all(t, pose);
         } else {
             // `pose` holds the previous frame: only values that may have changed are sampled.
             for (i, head) in &mut self.bone_heads {
@@ -235,6 +223,26 @@ impl<'a> Frames<'a> {
             }
         }
         Some((index, t))
+    }
+
+    /// Samples every track at `t` into `pose` and sets the playheads up. Out of line: inlined,
+    /// its registers made every later frame spill and reload its loop state on the stack.
+    #[inline(never)]
+    fn start_all(&mut self, t: f32, pose: &mut Pose) {
+        let clip: &'a Clip = self.clip;
+        pose.rotations.clear();
+        self.bone_heads.clear();
+        self.bone_heads.reserve(clip.bones.len());
+        for (i, b) in clip.bones.iter().enumerate() {
+            pose.rotations
+                .push(start(&b.rotation, t, i, &mut self.bone_heads));
+        }
+        pose.morph_weights.clear();
+        self.morph_heads.clear();
+        for (i, m) in clip.morphs.iter().enumerate() {
+            pose.morph_weights
+                .push(start(&m.weight, t, i, &mut self.morph_heads));
+        }
     }
 }
 
