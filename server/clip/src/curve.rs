@@ -130,6 +130,11 @@ impl<T: Interpolate> Curve<T> {
         self.times.len() <= 1
     }
 
+    /// The value of a curve with a single key, at every time; `None` for more keys.
+    pub(crate) fn constant_value(&self) -> Option<T> {
+        self.is_constant().then_some(self.first)
+    }
+
     /// The value at time `t` (seconds).
     pub fn sample(&self, t: f32) -> T {
         // partition_point: index of the first key after t.

@@ -253,8 +253,8 @@ fn start<'a, T: Interpolate>(
     i: usize,
     heads: &mut Vec<(usize, Playhead<'a, T>)>,
 ) -> T {
-    if curve.is_constant() {
-        return curve.sample(t);
+    if let Some(v) = curve.constant_value() {
+        return v;
     }
     let (head, v) = Playhead::new(curve, t);
     heads.push((i, head));
