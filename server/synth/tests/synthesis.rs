@@ -55,6 +55,18 @@ fn wrist_at(rig: &Rig, clip: &signcast_clip::Clip, t: f32) -> Vec3 {
     w.pos[rig.sk.arms[0].wrist]
 }
 
+/// The dominant wrist every 10 ms through the clip's first sign, from its start.
+fn wrist_path(rig: &Rig, clip: &signcast_clip::Clip) -> Vec<Vec3> {
+    let span = &clip.signs[0];
+    let mut path = Vec::new();
+    let mut t = span.start;
+    while t < span.end {
+        path.push(wrist_at(rig, clip, t));
+        t += 0.01;
+    }
+    path
+}
+
 #[test]
 fn ik_reaches_targets_inside_the_arm_and_sets_the_hand_rotation() {
     let rig = rig();
@@ -1001,16 +1013,12 @@ fn an_arc_moving_in_bows_to_the_same_side_as_moving_out() {
         <directedmotion direction="i" curve="l"/>
       </sign_manual></hamgestural_sign></sigml>"#;
     let s = synthesize_checked(&rig, sigml);
-    let span = &s.clip.signs[0];
-    let end = wrist_at(&rig, &s.clip, span.end);
+    let end = wrist_at(&rig, &s.clip, s.clip.signs[0].end);
     // The approach from rest comes from the right; only the arc's bow takes the wrist further
     // left than where it ends.
-    let mut left = f32::MIN;
-    let mut t = span.start;
-    while t < span.end {
-        left = left.max(wrist_at(&rig, &s.clip, t).x);
-        t += 0.01;
-    }
+    let left = wrist_path(&rig, &s.clip)
+        .iter()
+        .fold(f32::MIN, |left, p| left.max(p.x));
     assert!(
         left - end.x > 0.01,
         "moving in with an arc to the left the wrist goes {:.3} m left of its end",
@@ -1030,18 +1038,12 @@ fn both_hands_moving_to_a_central_site_come_no_further_apart() {
         </tgt_motion>
       </sign_manual></hamgestural_sign></sigml>"#;
     let s = synthesize_checked(&rig, sigml);
-    let span = &s.clip.signs[0];
     // At the shoulders the wrist is at its highest.
-    let mut top = wrist_at(&rig, &s.clip, span.start);
-    let mut t = span.start;
-    while t < span.end {
-        let p = wrist_at(&rig, &s.clip, t);
-        if p.y > top.y {
-            top = p;
-        }
-        t += 0.01;
-    }
-    let end = wrist_at(&rig, &s.clip, span.end);
+    let top = wrist_path(&rig, &s.clip)
+        .into_iter()
+        .reduce(|top, p| if p.y > top.y { p } else { top })
+        .expect("the sign lasts");
+    let end = wrist_at(&rig, &s.clip, s.clip.signs[0].end);
     assert!(
         (end.x - top.x).abs() < 0.01,
         "touching the shoulders the wrist is at x {:.3}, in front of the stomach at {:.3}",
