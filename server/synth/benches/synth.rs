@@ -17,14 +17,18 @@ static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 use signcast_synth::{Options, Rig, synthesize_with};
 
-/// CPU time of this (single-threaded) benchmark in seconds: the main thread's run time in
-/// nanoseconds from /proc/self/schedstat (finer than /proc/self/stat's 10 ms ticks), wall
-/// time where unavailable.
+/// CPU time of this (single-threaded) benchmark's thread in seconds, from
+/// `CLOCK_THREAD_CPUTIME_ID`: exact to the nanosecond, where /proc/self/schedstat moves in
+/// scheduler ticks (4 ms here, 2 % of part (b)). Wall time on other systems.
 fn cpu_seconds(start: Instant) -> f64 {
-    std::fs::read_to_string("/proc/self/schedstat")
-        .ok()
-        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
-        .map_or_else(|| start.elapsed().as_secs_f64(), |ns| ns / 1e9)
+    #[cfg(unix)]
+    {
+        let _ = start;
+        let t = rustix::time::clock_gettime(rustix::time::ClockId::ThreadCPUTime);
+        t.tv_sec as f64 + t.tv_nsec as f64 / 1e9
+    }
+    #[cfg(not(unix))]
+    start.elapsed().as_secs_f64()
 }
 
 fn main() {
