@@ -41,7 +41,16 @@ impl Interpolate for Quat {
 /// read keys back).
 #[inline]
 fn on_segment<T: Interpolate>(t0: f32, t1: f32, a: T, b: T, t: f32) -> T {
-    if a == b || t == t0 {
+    if a == b {
+        return a;
+    }
+    on_moving_segment(t0, t1, a, b, t)
+}
+
+/// [`on_segment`] on a segment known not to hold (`a != b`).
+#[inline]
+fn on_moving_segment<T: Interpolate>(t0: f32, t1: f32, a: T, b: T, t: f32) -> T {
+    if t == t0 {
         return a;
     }
     let s = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
@@ -192,29 +201,36 @@ impl<T: Interpolate> Curve<T> {
 /// or reads a key back.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Playhead<'a, T> {
+    /// The curve's keys, as many times as values (at most `u32::MAX`).
     times: &'a [f32],
     values: &'a [T],
-    /// Index of the first key after the current time.
-    next: usize,
-    /// That key's time (+∞ after the last key). The segment's start is read from `times` when
-    /// it interpolates, not kept: a step onto a key then writes one time less.
-    until: f32,
     /// The value at `until` (the last key's after it), at hand: a step onto that key reads
     /// it here, with no index into `values` to check.
     b: T,
+    /// Index of the first key after the current time (u32, as `track`: with them the playhead
+    /// of a rotation takes 64 bytes rather than 80).
+    next: u32,
+    /// That key's time (+∞ after the last key). The segment's start is read from `times` when
+    /// it interpolates, not kept: a step onto a key then writes one time less.
+    until: f32,
     held: bool,
+    /// The index of the track it samples, for the caller (a clip has far fewer than 2^32).
+    pub(crate) track: u32,
 }
 
 impl<'a, T: Interpolate> Playhead<'a, T> {
-    /// A playhead at `t` and the value there ([`Curve::sample`]'s).
-    pub(crate) fn new(curve: &'a Curve<T>, t: f32) -> (Self, T) {
+    /// A playhead for track `track` at `t`, and the value there ([`Curve::sample`]'s).
+    pub(crate) fn new(curve: &'a Curve<T>, t: f32, track: u32) -> (Self, T) {
+        let (times, values) = (curve.times(), curve.values());
+        let n = times.len().min(values.len()).min(u32::MAX as usize);
         let mut head = Self {
-            times: curve.times(),
-            values: curve.values(),
+            times: &times[..n],
+            values: &values[..n],
+            b: curve.first,
             next: 0,
             until: f32::NEG_INFINITY,
-            b: curve.first,
             held: true,
+            track,
         };
         let v = head.enter(t);
         (head, v)
@@ -228,16 +244,23 @@ impl<'a, T: Interpolate> Playhead<'a, T> {
             if self.held {
                 return None;
             }
-            return Some(self.between(t));
+            let i = self.next as usize - 1;
+            return Some(on_moving_segment(
+                self.times[i],
+                self.until,
+                self.values[i],
+                self.b,
+                t,
+            ));
         }
         // Frames at the key rate land on the next key: one segment on, its first key read
         // back (what `enter` finds, without the search).
-        let next = self.next + 1;
+        let next = self.next as usize + 1;
         if t == self.until
             && let (Some(&until), Some(&b)) = (self.times.get(next), self.values.get(next))
         {
             let a = self.b;
-            self.next = next;
+            self.next = next as u32;
             self.until = until;
             self.b = b;
             self.held = a == b;
@@ -250,35 +273,32 @@ impl<'a, T: Interpolate> Playhead<'a, T> {
     fn enter(&mut self, t: f32) -> T {
         let (times, values) = (self.times, self.values);
         let n = times.len().min(values.len());
-        while self.next < n && times[self.next] <= t {
-            self.next += 1;
+        let mut next = self.next as usize;
+        while next < n && times[next] <= t {
+            next += 1;
         }
-        if self.next == 0 || n <= 1 {
+        // `next <= n <= u32::MAX`.
+        self.next = next as u32;
+        if next == 0 || n <= 1 {
             self.until = if n <= 1 { f32::INFINITY } else { times[0] };
             self.held = true;
             self.b = values[0];
             return values[0];
         }
-        if self.next >= n {
+        if next >= n {
             self.until = f32::INFINITY;
             self.held = true;
             self.b = values[n - 1];
             return values[n - 1];
         }
-        self.until = times[self.next];
-        self.b = values[self.next];
-        self.held = values[self.next - 1] == self.b;
-        self.between(t)
-    }
-
-    fn between(&self, t: f32) -> T {
-        on_segment(
-            self.times[self.next - 1],
-            self.until,
-            self.values[self.next - 1],
-            self.b,
-            t,
-        )
+        self.until = times[next];
+        self.b = values[next];
+        let a = values[next - 1];
+        self.held = a == self.b;
+        if self.held {
+            return a;
+        }
+        on_moving_segment(times[next - 1], self.until, a, self.b, t)
     }
 }
 
@@ -312,7 +332,7 @@ mod tests {
     fn playhead_skips_only_values_that_cannot_have_changed() {
         // Held before 1, rising 1..2, held 2..3 (equal keys), falling 3..4, held after.
         let c = Curve::new(vec![1.0, 2.0, 3.0, 4.0], vec![0.0_f32, 1.0, 1.0, 0.5]).unwrap();
-        let (mut head, mut last) = Playhead::new(&c, 0.0);
+        let (mut head, mut last) = Playhead::new(&c, 0.0, 0);
         assert_eq!(last, c.sample(0.0));
         let mut skipped = Vec::new();
         for i in 1..=50 {
@@ -341,7 +361,7 @@ mod tests {
             ],
         )
         .unwrap();
-        let (mut head, first) = Playhead::new(&q, 0.0);
+        let (mut head, first) = Playhead::new(&q, 0.0, 0);
         assert_eq!(first, q.sample(0.0));
         for i in 1..=24 {
             let t = i as f32 * 0.08;
@@ -361,7 +381,7 @@ mod tests {
             .map(|i| Quat::from_rotation_y(((i / 3) % 5) as f32 * 0.3))
             .collect();
         let c = Curve::new(times.clone(), values.clone()).unwrap();
-        let (mut head, mut last) = Playhead::new(&c, 0.0);
+        let (mut head, mut last) = Playhead::new(&c, 0.0, 0);
         assert_eq!(last, values[0]);
         for (i, (&t, &key)) in times.iter().zip(&values).enumerate().skip(1) {
             if let Some(v) = head.step(t) {

@@ -168,10 +168,10 @@ pub struct Frames<'a> {
     fps: f32,
     next: usize,
     count: usize,
-    /// Playheads of the tracks with more than one key (track index, playhead), set at a frame
-    /// sampled whole: after it only these tracks are sampled again.
-    bone_heads: Vec<(usize, Playhead<'a, Quat>)>,
-    morph_heads: Vec<(usize, Playhead<'a, f32>)>,
+    /// Playheads of the tracks with more than one key, set at a frame sampled whole: after it
+    /// only these tracks are sampled again.
+    bone_heads: Vec<Playhead<'a, Quat>>,
+    morph_heads: Vec<Playhead<'a, f32>>,
 }
 
 impl<'a> Frames<'a> {
@@ -211,14 +211,14 @@ impl<'a> Frames<'a> {
             self.start_all(t, pose);
         } else {
             // `pose` holds the previous frame: only values that may have changed are sampled.
-            for (i, head) in &mut self.bone_heads {
+            for head in &mut self.bone_heads {
                 if let Some(q) = head.step(t) {
-                    pose.rotations[*i] = q;
+                    pose.rotations[head.track as usize] = q;
                 }
             }
-            for (i, head) in &mut self.morph_heads {
+            for head in &mut self.morph_heads {
                 if let Some(w) = head.step(t) {
-                    pose.morph_weights[*i] = w;
+                    pose.morph_weights[head.track as usize] = w;
                 }
             }
         }
@@ -251,13 +251,14 @@ fn start<'a, T: Interpolate>(
     curve: &'a Curve<T>,
     t: f32,
     i: usize,
-    heads: &mut Vec<(usize, Playhead<'a, T>)>,
+    heads: &mut Vec<Playhead<'a, T>>,
 ) -> T {
     if let Some(v) = curve.constant_value() {
         return v;
     }
-    let (head, v) = Playhead::new(curve, t);
-    heads.push((i, head));
+    // As u32: a clip has one track per bone or morph, far fewer than 2^32.
+    let (head, v) = Playhead::new(curve, t, i as u32);
+    heads.push(head);
     v
 }
 
