@@ -181,30 +181,40 @@ fn is_face(site: BodySite) -> bool {
     )
 }
 
-/// The asd name stem of a face site.
-fn face_stem(site: BodySite) -> &'static str {
+/// The asd names of a face site on the left, in the middle and on the right (`S-nose-L`,
+/// `S-nose-C`, `S-nose-R`), written out rather than formatted at each lookup.
+fn face_sites(site: BodySite) -> [&'static str; 3] {
+    macro_rules! sides {
+        ($stem:literal) => {
+            [
+                concat!($stem, "-L"),
+                concat!($stem, "-C"),
+                concat!($stem, "-R"),
+            ]
+        };
+    }
     use BodySite::*;
     match site {
-        Forehead => "S-forehead",
-        Eyebrows => "S-eyebrows",
-        Eyes => "S-eyes",
-        Uppereyelid => "S-uppereyelid",
-        Lowereyelid => "S-lowereyelid",
-        Nose => "S-nose",
-        Nostrils => "S-nostrils",
-        Lips => "S-lips",
-        Upperlip => "S-upperlip",
-        Lowerlip => "S-lowerlip",
-        Tongue => "S-tongue",
-        Teeth => "S-teeth",
-        Upperteeth => "S-upperteeth",
-        Lowerteeth => "S-lowerteeth",
-        Chin => "S-chin",
-        Underchin => "S-underchin",
-        Ear => "S-ear",
-        Earlobe => "S-earlobe",
-        Cheek => "S-cheek",
-        _ => "S-nose",
+        Forehead => sides!("S-forehead"),
+        Eyebrows => sides!("S-eyebrows"),
+        Eyes => sides!("S-eyes"),
+        Uppereyelid => sides!("S-uppereyelid"),
+        Lowereyelid => sides!("S-lowereyelid"),
+        Nose => sides!("S-nose"),
+        Nostrils => sides!("S-nostrils"),
+        Lips => sides!("S-lips"),
+        Upperlip => sides!("S-upperlip"),
+        Lowerlip => sides!("S-lowerlip"),
+        Tongue => sides!("S-tongue"),
+        Teeth => sides!("S-teeth"),
+        Upperteeth => sides!("S-upperteeth"),
+        Lowerteeth => sides!("S-lowerteeth"),
+        Chin => sides!("S-chin"),
+        Underchin => sides!("S-underchin"),
+        Ear => sides!("S-ear"),
+        Earlobe => sides!("S-earlobe"),
+        Cheek => sides!("S-cheek"),
+        _ => sides!("S-nose"),
     }
 }
 
@@ -332,24 +342,35 @@ fn torso_touch(sk: &Skeleton, rest: &World, site: BodySite, col: f32) -> Option<
             hand_point: HandPoint::Default,
         });
     }
-    let row = match site {
-        Shoulders => "S",
-        Chest => "C",
-        Stomach => "A",
-        Belowstomach => "B",
+    // The row's sites from the far left to the far right, written out rather than formatted.
+    macro_rules! row {
+        ($row:literal) => {
+            [
+                concat!("T-LL", $row),
+                concat!("T-L", $row),
+                concat!("T-C", $row),
+                concat!("T-R", $row),
+                concat!("T-RR", $row),
+            ]
+        };
+    }
+    let [far_left, left, centre, right, far_right] = match site {
+        Shoulders => row!("S"),
+        Chest => row!("C"),
+        Stomach => row!("A"),
+        Belowstomach => row!("B"),
         _ => return None,
     };
-    let colname = match col as i32 {
-        1 => "R",
-        2 => "RR",
-        -1 => "L",
-        -2 => "LL",
-        _ => "C",
+    let name = match col as i32 {
+        1 => right,
+        2 => far_right,
+        -1 => left,
+        -2 => far_left,
+        _ => centre,
     };
-    let name = format!("T-{colname}{row}");
     let p = sk
-        .site_world(rest, &name)
-        .or_else(|| sk.site_world(rest, &format!("T-C{row}")))?;
+        .site_world(rest, name)
+        .or_else(|| sk.site_world(rest, centre))?;
     Some(Target {
         point: p,
         hand_point: HandPoint::Default,
@@ -364,22 +385,17 @@ fn face_target(
     side: Option<Side>,
     contact: Option<BodyContact>,
 ) -> Target {
-    let stem = face_stem(site);
+    let [left, middle, right] = face_sites(site);
     let col = column(side);
-    let suffix = if col > 0.0 {
-        "R"
+    let own = if col > 0.0 {
+        right
     } else if col < 0.0 {
-        "L"
+        left
     } else {
-        "C"
+        middle
     };
-    let candidates = [
-        format!("{stem}-{suffix}"),
-        format!("{stem}-C"),
-        format!("{stem}-R"),
-    ];
-    let p = candidates
-        .iter()
+    let p = [own, middle, right]
+        .into_iter()
         .find_map(|n| sk.site_world(rest, n))
         .unwrap_or(Vec3::new(0.0, sp.chin_y, sp.chest_z));
     let ears = (
@@ -410,7 +426,7 @@ fn face_target(
     // forehead, not 6), or 0.6 of the head distance from a site without one (ear, cheek, teeth).
     let beside = if col.abs() > 1.5 {
         let off = sk
-            .site_world(rest, &format!("{stem}-C"))
+            .site_world(rest, middle)
             .map_or(0.0, |c| (p.x - c.x).abs());
         let out = if off > 0.005 {
             off
