@@ -198,7 +198,6 @@ pub enum HandshapeError {
 pub struct Hands {
     tables: HandTables,
     index: params::TableIndex,
-    limits: rig::DigitLimits,
     rigs: [rig::Rig; 2],
     rest: ShapeParams,
     shape_rate: f32,
@@ -233,9 +232,10 @@ impl Hands {
         asd: &Asd,
         wait: Option<&Element>,
     ) -> Result<Hands, HandshapeError> {
+        let limits = rig::DigitLimits::new(tables);
         let rigs = [
-            rig::Rig::new(asd, Side::Right)?,
-            rig::Rig::new(asd, Side::Left)?,
+            rig::Rig::new(asd, Side::Right, &limits)?,
+            rig::Rig::new(asd, Side::Left, &limits)?,
         ];
         for l in &tables.finger_limits {
             let values = [
@@ -271,7 +271,6 @@ impl Hands {
         Ok(Hands {
             tables: tables.clone(),
             index,
-            limits: rig::DigitLimits::new(tables),
             rigs,
             rest,
             shape_rate: DEFAULT_SHAPE_RATE,
@@ -290,7 +289,7 @@ impl Hands {
 
     /// The joint rotations of `side`'s hand for these parameters.
     pub fn pose(&self, params: &ShapeParams, side: Side) -> HandPose {
-        self.rig(side).pose(&self.limits, params)
+        self.rig(side).pose(params)
     }
 
     /// [`Hands::params`] then [`Hands::pose`].

@@ -69,6 +69,25 @@ struct Finger {
     hinge_inv: Quat,
 }
 
+/// A joint's rotation made once for each of the two bends most handshapes give it, straight
+/// and fully bent (0 and 4 units: 85 % of the corpus's finger joints), by the angle's bits.
+#[derive(Debug, Clone, Copy)]
+struct Usual([(u32, Quat); 2]);
+
+impl Usual {
+    fn new(angles: [f32; 2], turn: impl Fn(f32) -> Quat) -> Usual {
+        Usual(angles.map(|a| (a.to_bits(), turn(a))))
+    }
+
+    /// `turn(angle)`: the one made already where `angle` is a usual one to the bit.
+    fn at(&self, angle: f32, turn: impl FnOnce(f32) -> Quat) -> Quat {
+        match self.0.iter().find(|(bits, _)| *bits == angle.to_bits()) {
+            Some(&(_, q)) => q,
+            None => turn(angle),
+        }
+    }
+}
+
 /// One hand's geometry in the right-hand convention.
 #[derive(Debug, Clone)]
 pub(crate) struct Rig {
@@ -78,6 +97,10 @@ pub(crate) struct Rig {
     /// The hand frame in the wrist frame.
     hand: Quat,
     fingers: [Finger; 4],
+    /// The digits' limits (thumb first).
+    limits: DigitLimits,
+    /// Each finger's base, middle and end joint rotations at its usual bends (without a fan).
+    usual: [[Usual; 3]; 4],
     /// Bind rotations of the metacarpals as in the file (their output rotation).
     metacarpals: [Quat; 4],
     /// Thumb base: TH1 = `thumb_frame · Rz(e1) Rx(e2) Rz(e3) · thumb_post`.
@@ -90,7 +113,7 @@ pub(crate) struct Rig {
 }
 
 impl Rig {
-    pub fn new(asd: &Asd, side: Side) -> Result<Rig, HandshapeError> {
+    pub fn new(asd: &Asd, side: Side, limits: &DigitLimits) -> Result<Rig, HandshapeError> {
         let c = side.letter();
         let names = bone_names(side);
         let mut joints = [None; 19];
@@ -193,11 +216,25 @@ impl Rig {
         let th3_bind = m(th3j.rotation);
         let th2_axis = (thumb_post.inverse() * Vec3::Y).normalize_or_zero();
         let th3_axis = (th2_bind.inverse() * th2_axis).normalize_or_zero();
+        let hand_inv = hand.inverse();
+        let usual = std::array::from_fn(|k| {
+            let (geo, lim) = (&fingers[k], &limits.0[k + 1]);
+            let at = |limit: f32, zero: f32| [0.0, 4.0].map(|u| bend(u, limit, zero));
+            [
+                Usual::new(at(lim.base, lim.basezero), |b1| {
+                    base_turn(geo, lim, hand_inv, b1, base_reach(b1, lim), 0.0)
+                }),
+                Usual::new(at(lim.midjoint, lim.midjointzero), |b| hinge_turn(geo, b)),
+                Usual::new(at(lim.endjoint, lim.endjointzero), |b| hinge_turn(geo, b)),
+            ]
+        });
         Ok(Rig {
             side,
             joints,
             hand,
             fingers,
+            limits: limits.clone(),
+            usual,
             metacarpals,
             thumb_frame,
             thumb_post,
@@ -208,39 +245,32 @@ impl Rig {
         })
     }
 
-    pub fn pose(&self, limits: &DigitLimits, p: &ShapeParams) -> HandPose {
-        let mut r = [Quat::IDENTITY; 19];
+    pub fn pose(&self, p: &ShapeParams) -> HandPose {
+        let limits = &self.limits;
+        // Made in the pose returned, not copied into it at the end.
+        let mut pose = HandPose {
+            rotations: [Quat::IDENTITY; 19],
+        };
+        let r = &mut pose.rotations;
         let hand_inv = self.hand.inverse();
         // Fingers with a spread fan out from the one nearest the thumb (maxsplay) to the one
         // nearest the little finger (minsplay), the others in proportion.
         let spread = p.fingers.iter().filter(|f| f[3] != 0.0).count();
         let mut spread_before = 0;
-        for (k, (f, geo)) in p.fingers.iter().zip(&self.fingers).enumerate() {
+        for (k, ((f, geo), usual)) in p
+            .fingers
+            .iter()
+            .zip(&self.fingers)
+            .zip(&self.usual)
+            .enumerate()
+        {
             let Some(lim) = limits.0.get(k + 1) else {
                 continue;
             };
             let b1 = bend(f[0], lim.base, lim.basezero);
             let b2 = bend(f[1], lim.midjoint, lim.midjointzero);
             let b3 = bend(f[2], lim.endjoint, lim.endjointzero);
-            let x = if lim.base > 0.0 {
-                (b1 / lim.base).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let flat = lim.flatsplay.unwrap_or(0.0);
-            let fist = lim.fistsplay.unwrap_or(flat);
-            let fist_twist = lim.fisttwist.unwrap_or(0.0);
-            // A finger without fist twist (anna's middle and ring) neither bulges nor twists as
-            // it bends: no sine and no twist curve to work out for it.
-            let (bulge, twist) = if fist_twist != 0.0 {
-                (
-                    TWIST_SPLAY * fist_twist * (2.0 * b1).sin(),
-                    geo.twist0 - 2.0 * fist_twist * twist_curve(x),
-                )
-            } else {
-                (0.0, geo.twist0)
-            };
-            let splay = flat + (fist - flat) * x + bulge;
+            let x = base_reach(b1, lim);
             let fan = if f[3] != 0.0 {
                 let i = spread_before;
                 spread_before += 1;
@@ -253,28 +283,24 @@ impl Rig {
             } else {
                 0.0
             };
-            // No fan (most fingers) turns by (0, ∓0, 0, 1), whose product with the bend is the
-            // bend bit for bit: the turn is left out, and with it a sine and a product.
-            let fanned = if fan != 0.0 {
-                Quat::from_rotation_y(-fan) * Quat::from_rotation_z(b1)
+            let base = |b1: f32| base_turn(geo, lim, hand_inv, b1, x, fan);
+            let base = if fan == 0.0 {
+                usual[0].at(b1, base)
             } else {
-                Quat::from_rotation_z(b1)
+                base(b1)
             };
-            let in_hand = fanned * Quat::from_rotation_y(-splay) * Quat::from_rotation_x(twist);
-            let base = geo.parent_hand * in_hand * hand_inv;
-            let hinge = |b: f32| (geo.hinge * Quat::from_rotation_z(b) * geo.hinge_inv).normalize();
-            let mid = hinge(b2);
+            let mid = usual[1].at(b2, |b| hinge_turn(geo, b));
             // Both hinges bent alike (a straight finger, most often) turn alike, bit for bit.
             let end = if b3.to_bits() == b2.to_bits() {
                 mid
             } else {
-                hinge(b3)
+                usual[2].at(b3, |b| hinge_turn(geo, b))
             };
             let at = 3 + 4 * k;
             if let Some(s) = r.get_mut(at..at + 4) {
                 s.copy_from_slice(&[
                     Quat::IDENTITY, // metacarpal, set below
-                    base.normalize(),
+                    base,
                     mid,
                     end,
                 ]);
@@ -294,7 +320,7 @@ impl Rig {
         r[2] = (Quat::from_axis_angle(self.th3_axis, unit(e[4], th.endjoint)) * self.th3_bind)
             .normalize();
         if self.side == Side::Left {
-            for q in &mut r {
+            for q in r.iter_mut() {
                 *q = mirror_q(*q);
             }
         }
@@ -303,8 +329,49 @@ impl Rig {
                 *slot = *mc;
             }
         }
-        HandPose { rotations: r }
+        pose
     }
+}
+
+/// How far a finger's base is bent, 0 (straight) to 1 (at its limit).
+fn base_reach(b1: f32, lim: &FingerLimits) -> f32 {
+    if lim.base > 0.0 {
+        (b1 / lim.base).clamp(0.0, 1.0)
+    } else {
+        0.0
+    }
+}
+
+/// A finger's base joint bent by `b1` (`x` of the way to its limit) and fanned by `fan`.
+fn base_turn(geo: &Finger, lim: &FingerLimits, hand_inv: Quat, b1: f32, x: f32, fan: f32) -> Quat {
+    let flat = lim.flatsplay.unwrap_or(0.0);
+    let fist = lim.fistsplay.unwrap_or(flat);
+    let fist_twist = lim.fisttwist.unwrap_or(0.0);
+    // A finger without fist twist (anna's middle and ring) neither bulges nor twists as
+    // it bends: no sine and no twist curve to work out for it.
+    let (bulge, twist) = if fist_twist != 0.0 {
+        (
+            TWIST_SPLAY * fist_twist * (2.0 * b1).sin(),
+            geo.twist0 - 2.0 * fist_twist * twist_curve(x),
+        )
+    } else {
+        (0.0, geo.twist0)
+    };
+    let splay = flat + (fist - flat) * x + bulge;
+    // No fan (most fingers) turns by (0, ∓0, 0, 1), whose product with the bend is the
+    // bend bit for bit: the turn is left out, and with it a sine and a product.
+    let fanned = if fan != 0.0 {
+        Quat::from_rotation_y(-fan) * Quat::from_rotation_z(b1)
+    } else {
+        Quat::from_rotation_z(b1)
+    };
+    let in_hand = fanned * Quat::from_rotation_y(-splay) * Quat::from_rotation_x(twist);
+    (geo.parent_hand * in_hand * hand_inv).normalize()
+}
+
+/// A finger's middle or end joint bent by `b` about its hinge.
+fn hinge_turn(geo: &Finger, b: f32) -> Quat {
+    (geo.hinge * Quat::from_rotation_z(b) * geo.hinge_inv).normalize()
 }
 
 /// Bend in radians of `units` quarter-limits from the flat-hand bend `zero`.
