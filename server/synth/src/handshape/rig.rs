@@ -69,13 +69,13 @@ struct Finger {
     hinge_inv: Quat,
 }
 
-/// A joint's rotation made once for each of the two bends most handshapes give it, straight
-/// and fully bent (0 and 4 units: 85 % of the corpus's finger joints), by the angle's bits.
+/// A joint's rotation made once for each of the bends most handshapes give it, straight, half
+/// and fully bent (0, 2 and 4 units: 93 % of the corpus's finger joints), by the angle's bits.
 #[derive(Debug, Clone, Copy)]
-struct Usual([(u32, Quat); 2]);
+struct Usual([(u32, Quat); 3]);
 
 impl Usual {
-    fn new(angles: [f32; 2], turn: impl Fn(f32) -> Quat) -> Usual {
+    fn new(angles: [f32; 3], turn: impl Fn(f32) -> Quat) -> Usual {
         Usual(angles.map(|a| (a.to_bits(), turn(a))))
     }
 
@@ -219,7 +219,7 @@ impl Rig {
         let hand_inv = hand.inverse();
         let usual = std::array::from_fn(|k| {
             let (geo, lim) = (&fingers[k], &limits.0[k + 1]);
-            let at = |limit: f32, zero: f32| [0.0, 4.0].map(|u| bend(u, limit, zero));
+            let at = |limit: f32, zero: f32| [0.0, 2.0, 4.0].map(|u| bend(u, limit, zero));
             [
                 Usual::new(at(lim.base, lim.basezero), |b1| {
                     base_turn(geo, lim, hand_inv, b1, base_reach(b1, lim), 0.0)
