@@ -130,10 +130,11 @@ impl Shapes {
         let Some(hs) = &self.hands else {
             return out;
         };
-        match hs.shape_pose(spec, side(hand)) {
-            Ok(pose) => {
+        let mut rotations = [Quat::IDENTITY; 19];
+        match hs.shape_into(spec, side(hand), &mut rotations) {
+            Ok(()) => {
                 for &(k, pos) in &self.slots[h] {
-                    out[pos] = pose.rotations[k];
+                    out[pos] = rotations[k];
                 }
             }
             Err(e) => tracing::debug!("handshape fallback to rest: {e}"),

@@ -289,7 +289,11 @@ impl Hands {
 
     /// The joint rotations of `side`'s hand for these parameters.
     pub fn pose(&self, params: &ShapeParams, side: Side) -> HandPose {
-        self.rig(side).pose(params)
+        let mut pose = HandPose {
+            rotations: [Quat::IDENTITY; 19],
+        };
+        self.rig(side).pose_into(params, &mut pose.rotations);
+        pose
     }
 
     /// [`Hands::params`] then [`Hands::pose`].
@@ -299,7 +303,24 @@ impl Hands {
 
     /// [`Hands::hand_pose`] of a configuration's handshape part.
     pub fn shape_pose(&self, spec: &ShapeSpec, side: Side) -> Result<HandPose, HandshapeError> {
-        Ok(self.pose(&self.spec_params(spec)?, side))
+        let mut pose = HandPose {
+            rotations: [Quat::IDENTITY; 19],
+        };
+        self.shape_into(spec, side, &mut pose.rotations)?;
+        Ok(pose)
+    }
+
+    /// [`Hands::shape_pose`]'s rotations written into `rotations` (the caller's: a pose is not
+    /// copied on its way out).
+    pub fn shape_into(
+        &self,
+        spec: &ShapeSpec,
+        side: Side,
+        rotations: &mut [Quat; 19],
+    ) -> Result<(), HandshapeError> {
+        self.rig(side)
+            .pose_into(&self.spec_params(spec)?, rotations);
+        Ok(())
     }
 
     /// The rest handshape (config's wait gesture), for the start and end of a clip.

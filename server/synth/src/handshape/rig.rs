@@ -10,7 +10,7 @@ use glam::{Mat3, Quat, Vec3};
 use signcast_avatar::asd::Asd;
 use signcast_avatar::config::{FingerLimits, HandTables};
 
-use super::{HandPose, HandshapeError, JOINTS, ShapeParams, Side, bone_names};
+use super::{HandshapeError, JOINTS, ShapeParams, Side, bone_names};
 
 /// Twist shape of a bending finger base: the fraction of the full fist twist reached at a
 /// fraction of the base joint's limit. Measured on anna's index and little fingers (the same
@@ -245,13 +245,11 @@ impl Rig {
         })
     }
 
-    pub fn pose(&self, p: &ShapeParams) -> HandPose {
+    /// The joint rotations for `p`, in the order of [`JOINTS`], written into `r` (the caller's,
+    /// so that the 19 rotations are not copied on their way out).
+    pub fn pose_into(&self, p: &ShapeParams, r: &mut [Quat; 19]) {
+        *r = [Quat::IDENTITY; 19];
         let limits = &self.limits;
-        // Made in the pose returned, not copied into it at the end.
-        let mut pose = HandPose {
-            rotations: [Quat::IDENTITY; 19],
-        };
-        let r = &mut pose.rotations;
         let hand_inv = self.hand.inverse();
         // Fingers with a spread fan out from the one nearest the thumb (maxsplay) to the one
         // nearest the little finger (minsplay), the others in proportion.
@@ -329,7 +327,6 @@ impl Rig {
                 *slot = *mc;
             }
         }
-        pose
     }
 }
 
