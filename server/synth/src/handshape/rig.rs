@@ -69,24 +69,24 @@ struct Finger {
     hinge_inv: Quat,
 }
 
-/// A joint's rotation made once for each of the bends most handshapes give it, straight, half
-/// and fully bent (0, 2 and 4 units: 93 % of the corpus's finger joints), by the angle's bits.
+/// A joint's rotation made once for each of the few cases most handshapes give it, by the bits
+/// of what it depends on: its bend straight, half and fully bent (0, 2 and 4 units: 93 % of the
+/// corpus's finger joints), and a base joint's bend with the fan of a spread hand.
 #[derive(Debug, Clone, Copy)]
-struct Usual([(u32, Quat); 3]);
+struct Usual<K, const N: usize>([(K, Quat); N]);
 
-impl Usual {
-    fn new(angles: [f32; 3], turn: impl Fn(f32) -> Quat) -> Usual {
-        Usual(angles.map(|a| (a.to_bits(), turn(a))))
-    }
-
-    /// `turn(angle)`: the one made already where `angle` is a usual one to the bit.
-    fn at(&self, angle: f32, turn: impl FnOnce(f32) -> Quat) -> Quat {
-        match self.0.iter().find(|(bits, _)| *bits == angle.to_bits()) {
+impl<K: PartialEq, const N: usize> Usual<K, N> {
+    /// `turn()`: the rotation made already where `key` is a usual one.
+    fn at(&self, key: K, turn: impl FnOnce() -> Quat) -> Quat {
+        match self.0.iter().find(|(k, _)| *k == key) {
             Some(&(_, q)) => q,
-            None => turn(angle),
+            None => turn(),
         }
     }
 }
+
+/// Straight, half and fully bent, in quarter-limit units.
+const USUAL_BENDS: [f32; 3] = [0.0, 2.0, 4.0];
 
 /// One hand's geometry in the right-hand convention.
 #[derive(Debug, Clone)]
@@ -100,7 +100,11 @@ pub(crate) struct Rig {
     /// The digits' limits (thumb first).
     limits: DigitLimits,
     /// Each finger's base, middle and end joint rotations at its usual bends (without a fan).
-    usual: [[Usual; 3]; 4],
+    usual: [[Usual<u32, 3>; 3]; 4],
+    /// Each finger's base joint rotation, straight and half bent, fanned as in a hand with all
+    /// four fingers spread by 4 (the open hands) or the first two (the vee): 80 % of the
+    /// corpus's fanned fingers. Keyed by the bend's and the fan's bits.
+    spread: [Usual<(u32, u32), 4>; 4],
     /// Bind rotations of the metacarpals as in the file (their output rotation).
     metacarpals: [Quat; 4],
     /// Thumb base: TH1 = `thumb_frame · Rz(e1) Rx(e2) Rz(e3) · thumb_post`.
@@ -219,14 +223,30 @@ impl Rig {
         let hand_inv = hand.inverse();
         let usual = std::array::from_fn(|k| {
             let (geo, lim) = (&fingers[k], &limits.0[k + 1]);
-            let at = |limit: f32, zero: f32| [0.0, 2.0, 4.0].map(|u| bend(u, limit, zero));
+            let at = |limit: f32, zero: f32, turn: &dyn Fn(f32) -> Quat| {
+                Usual(USUAL_BENDS.map(|u| {
+                    let b = bend(u, limit, zero);
+                    (b.to_bits(), turn(b))
+                }))
+            };
             [
-                Usual::new(at(lim.base, lim.basezero), |b1| {
+                at(lim.base, lim.basezero, &|b1| {
                     base_turn(geo, lim, hand_inv, b1, base_reach(b1, lim), 0.0)
                 }),
-                Usual::new(at(lim.midjoint, lim.midjointzero), |b| hinge_turn(geo, b)),
-                Usual::new(at(lim.endjoint, lim.endjointzero), |b| hinge_turn(geo, b)),
+                at(lim.midjoint, lim.midjointzero, &|b| hinge_turn(geo, b)),
+                at(lim.endjoint, lim.endjointzero, &|b| hinge_turn(geo, b)),
             ]
+        });
+        let spread = std::array::from_fn(|k| {
+            let (geo, lim) = (&fingers[k], &limits.0[k + 1]);
+            let cases = [(0.0, 4), (0.0, 2), (2.0, 4), (2.0, 2)];
+            Usual(cases.map(|(u, spread)| {
+                let b1 = bend(u, lim.base, lim.basezero);
+                let x = base_reach(b1, lim);
+                let fan = fan_of(4.0, k.min(spread - 1), spread, lim, x);
+                let key = (b1.to_bits(), fan.to_bits());
+                (key, base_turn(geo, lim, hand_inv, b1, x, fan))
+            }))
         });
         Ok(Rig {
             side,
@@ -235,6 +255,7 @@ impl Rig {
             fingers,
             limits: limits.clone(),
             usual,
+            spread,
             metacarpals,
             thumb_frame,
             thumb_post,
@@ -255,11 +276,12 @@ impl Rig {
         // nearest the little finger (minsplay), the others in proportion.
         let spread = p.fingers.iter().filter(|f| f[3] != 0.0).count();
         let mut spread_before = 0;
-        for (k, ((f, geo), usual)) in p
+        for (k, (((f, geo), usual), spread_usual)) in p
             .fingers
             .iter()
             .zip(&self.fingers)
             .zip(&self.usual)
+            .zip(&self.spread)
             .enumerate()
         {
             let Some(lim) = limits.0.get(k + 1) else {
@@ -272,27 +294,22 @@ impl Rig {
             let fan = if f[3] != 0.0 {
                 let i = spread_before;
                 spread_before += 1;
-                let frac = if spread > 1 {
-                    i as f32 / (spread - 1) as f32
-                } else {
-                    0.0
-                };
-                f[3] / 4.0 * ((1.0 - frac) * lim.maxsplay + frac * lim.minsplay) * (1.0 - x)
+                fan_of(f[3], i, spread, lim, x)
             } else {
                 0.0
             };
-            let base = |b1: f32| base_turn(geo, lim, hand_inv, b1, x, fan);
+            let base = || base_turn(geo, lim, hand_inv, b1, x, fan);
             let base = if fan == 0.0 {
-                usual[0].at(b1, base)
+                usual[0].at(b1.to_bits(), base)
             } else {
-                base(b1)
+                spread_usual.at((b1.to_bits(), fan.to_bits()), base)
             };
-            let mid = usual[1].at(b2, |b| hinge_turn(geo, b));
+            let mid = usual[1].at(b2.to_bits(), || hinge_turn(geo, b2));
             // Both hinges bent alike (a straight finger, most often) turn alike, bit for bit.
             let end = if b3.to_bits() == b2.to_bits() {
                 mid
             } else {
-                usual[2].at(b3, |b| hinge_turn(geo, b))
+                usual[2].at(b3.to_bits(), || hinge_turn(geo, b3))
             };
             let at = 3 + 4 * k;
             if let Some(s) = r.get_mut(at..at + 4) {
@@ -337,6 +354,18 @@ fn base_reach(b1: f32, lim: &FingerLimits) -> f32 {
     } else {
         0.0
     }
+}
+
+/// The fan of the `i`th of `spread` fingers spread by `units` with its base `x` of the way to its
+/// limit: the one nearest the thumb by `maxsplay`, the one nearest the little finger by
+/// `minsplay`, the others in proportion, less as the finger bends.
+fn fan_of(units: f32, i: usize, spread: usize, lim: &FingerLimits, x: f32) -> f32 {
+    let frac = if spread > 1 {
+        i as f32 / (spread - 1) as f32
+    } else {
+        0.0
+    };
+    units / 4.0 * ((1.0 - frac) * lim.maxsplay + frac * lim.minsplay) * (1.0 - x)
 }
 
 /// A finger's base joint bent by `b1` (`x` of the way to its limit) and fanned by `fan`.
