@@ -233,9 +233,11 @@ impl Hands {
         wait: Option<&Element>,
     ) -> Result<Hands, HandshapeError> {
         let limits = rig::DigitLimits::new(tables);
+        let index = params::TableIndex::new(tables);
+        let thumbs = index.thumb_vectors();
         let rigs = [
-            rig::Rig::new(asd, Side::Right, &limits)?,
-            rig::Rig::new(asd, Side::Left, &limits)?,
+            rig::Rig::new(asd, Side::Right, &limits, &thumbs)?,
+            rig::Rig::new(asd, Side::Left, &limits, &thumbs)?,
         ];
         for l in &tables.finger_limits {
             let values = [
@@ -265,7 +267,6 @@ impl Hands {
             Some(w) => params::Spec::from_wait_gesture(w)?,
             None => params::Spec::relaxed(),
         };
-        let index = params::TableIndex::new(tables);
         let rest = params::compute(tables, &index, &spec, None)
             .map_err(|e| HandshapeError::Rest(e.to_string()))?;
         Ok(Hands {

@@ -375,6 +375,14 @@ impl TableIndex {
                 .collect(),
         }
     }
+
+    /// Every class's thumb vectors.
+    pub fn thumb_vectors(&self) -> Vec<[f32; 5]> {
+        self.thumbs
+            .iter()
+            .flat_map(|t| t.by_key.iter().flatten().copied())
+            .collect()
+    }
 }
 
 fn thumb_vector(class: &HandshapeClass, key: ThumbKey) -> Result<[f32; 5], HandshapeError> {

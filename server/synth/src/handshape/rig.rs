@@ -6,6 +6,8 @@
 
 use std::f32::consts::FRAC_PI_2;
 
+use std::collections::HashMap;
+
 use glam::{Mat3, Quat, Vec3};
 use signcast_avatar::asd::Asd;
 use signcast_avatar::config::{FingerLimits, HandTables};
@@ -114,10 +116,19 @@ pub(crate) struct Rig {
     th3_axis: Vec3,
     th2_bind: Quat,
     th3_bind: Quat,
+    /// The thumb's rotations for each of the tables' class thumb vectors (most handshapes keep
+    /// one as it is), by the vector's bits, made once.
+    thumbs: HashMap<[u32; 5], [Quat; 3], fnv::FnvBuildHasher>,
 }
 
 impl Rig {
-    pub fn new(asd: &Asd, side: Side, limits: &DigitLimits) -> Result<Rig, HandshapeError> {
+    /// `thumbs`: the thumb vectors of the hand tables' classes, whose rotations are made here.
+    pub fn new(
+        asd: &Asd,
+        side: Side,
+        limits: &DigitLimits,
+        thumbs: &[[f32; 5]],
+    ) -> Result<Rig, HandshapeError> {
         let c = side.letter();
         let names = bone_names(side);
         let mut joints = [None; 19];
@@ -248,7 +259,7 @@ impl Rig {
                 (key, base_turn(geo, lim, hand_inv, b1, x, fan))
             }))
         });
-        Ok(Rig {
+        let mut rig = Rig {
             side,
             joints,
             hand,
@@ -263,7 +274,13 @@ impl Rig {
             th3_axis,
             th2_bind,
             th3_bind,
-        })
+            thumbs: HashMap::default(),
+        };
+        rig.thumbs = thumbs
+            .iter()
+            .map(|&e| (e.map(f32::to_bits), rig.thumb_turns(e)))
+            .collect();
+        Ok(rig)
     }
 
     /// The joint rotations for `p`, in the order of [`JOINTS`], written into `r` (the caller's,
@@ -321,19 +338,13 @@ impl Rig {
                 ]);
             }
         }
-        let th = &limits.0[0];
-        let e = p.thumb;
-        let unit = |v: f32, lim: f32| v * lim / 4.0;
-        let th1 = self.thumb_frame
-            * Quat::from_rotation_z(unit(e[0], th.base))
-            * Quat::from_rotation_x(unit(e[1], th.base))
-            * Quat::from_rotation_z(unit(e[2], th.base))
-            * self.thumb_post;
-        r[0] = th1.normalize();
-        r[1] = (Quat::from_axis_angle(self.th2_axis, unit(e[3], th.midjoint)) * self.th2_bind)
-            .normalize();
-        r[2] = (Quat::from_axis_angle(self.th3_axis, unit(e[4], th.endjoint)) * self.th3_bind)
-            .normalize();
+        let thumb = match self.thumbs.get(&p.thumb.map(f32::to_bits)) {
+            Some(&turns) => turns,
+            None => self.thumb_turns(p.thumb),
+        };
+        if let Some(s) = r.get_mut(..3) {
+            s.copy_from_slice(&thumb);
+        }
         if self.side == Side::Left {
             for q in r.iter_mut() {
                 *q = mirror_q(*q);
@@ -344,6 +355,26 @@ impl Rig {
                 *slot = *mc;
             }
         }
+    }
+}
+
+impl Rig {
+    /// The thumb's three joint rotations for its vector `e` (quarter limits).
+    fn thumb_turns(&self, e: [f32; 5]) -> [Quat; 3] {
+        let th = &self.limits.0[0];
+        let unit = |v: f32, lim: f32| v * lim / 4.0;
+        let th1 = self.thumb_frame
+            * Quat::from_rotation_z(unit(e[0], th.base))
+            * Quat::from_rotation_x(unit(e[1], th.base))
+            * Quat::from_rotation_z(unit(e[2], th.base))
+            * self.thumb_post;
+        [
+            th1.normalize(),
+            (Quat::from_axis_angle(self.th2_axis, unit(e[3], th.midjoint)) * self.th2_bind)
+                .normalize(),
+            (Quat::from_axis_angle(self.th3_axis, unit(e[4], th.endjoint)) * self.th3_bind)
+                .normalize(),
+        ]
     }
 }
 
