@@ -3,7 +3,7 @@
 
 use glam::{Quat, Vec3};
 use signcast_avatar::nonmanuals::PSEUDOMORPH_RIGS;
-use signcast_clip::{Clip, Curve};
+use signcast_clip::{Clip, Curve, Interpolate};
 
 use super::Sums;
 use super::envelope::Envelope;
@@ -374,20 +374,40 @@ fn joint_keys(
         match still {
             Some(was) => vals.resize(end, turn(was, d)),
             None => {
-                // The result is made again where the bone's own rotation changes.
-                let mut last: Option<([u32; 4], Quat)> = None;
-                for &tj in &t[i..end] {
-                    let was = old.sample_from(tj, &mut cursor);
-                    let key = was.to_array().map(f32::to_bits);
-                    let v = match last {
-                        Some((k, v)) if k == key => v,
-                        _ => {
-                            let v = turn(was, d);
-                            last = Some((key, v));
-                            v
+                // The bone's own keys walked along the times (sorted: the walk only goes
+                // forward), each rotation what `old.sample_from` gives there read off the
+                // segment at hand (through the library's call it cost twice as much); the
+                // result is made once over a segment that holds, or before the first key or
+                // after the last.
+                let (ot, ov) = (old.times(), old.values());
+                let m = ot.len().min(ov.len());
+                let mut held: Option<(usize, Quat)> = None;
+                vals.resize(end, Quat::IDENTITY);
+                for (v, &tj) in vals[i..end].iter_mut().zip(&t[i..end]) {
+                    while cursor < m && ot[cursor] <= tj {
+                        cursor += 1;
+                    }
+                    let edge = cursor == 0 || cursor >= m;
+                    let a = ov[cursor.clamp(1, m) - 1];
+                    let b = ov[cursor.min(m - 1)];
+                    *v = if edge || a == b {
+                        match held {
+                            Some((c, r)) if c == cursor => r,
+                            _ => {
+                                let r = turn(a, d);
+                                held = Some((cursor, r));
+                                r
+                            }
                         }
+                    } else {
+                        let t0 = ot[cursor - 1];
+                        let was = if tj == t0 {
+                            a
+                        } else {
+                            Quat::interpolate(a, b, ((tj - t0) / (ot[cursor] - t0)).clamp(0.0, 1.0))
+                        };
+                        turn(was, d)
                     };
-                    vals.push(v);
                 }
             }
         }
