@@ -225,25 +225,30 @@ fn apply_prepared(
 ) -> NonmanualReport {
     let (defs, settings) = (&rig.defs, &rig.settings);
     let mut report = NonmanualReport::default();
-    let performed: Vec<_> = doc
+    let performed = doc
         .signs
         .iter()
         .enumerate()
         .filter(|(i, _)| !failures.iter().any(|f| f.index == *i))
-        .map(|(_, s)| s)
-        .collect();
-    if performed.len() != clip.signs.len() {
+        .map(|(_, s)| s);
+    let count = performed.clone().count();
+    if count != clip.signs.len() {
         report.warnings.push(format!(
-            "{} signs to perform but the clip has {}: nonmanuals of the extra signs dropped",
-            performed.len(),
+            "{count} signs to perform but the clip has {}: nonmanuals of the extra signs dropped",
             clip.signs.len()
         ));
     }
 
-    // Lay out every sign's tiers relative to its start; lengthen signs that need it.
-    let mut signs: Vec<(Vec<Envelope>, f32)> = Vec::with_capacity(performed.len());
-    for (sign, span) in performed.iter().zip(&clip.signs) {
-        let mut envs = Vec::new();
+    // Sign by sign, into one list (`all[from..]` the sign's own): its tiers laid out relative
+    // to its start, its span made as long as its manual part or its nonmanuals (later signs
+    // move later), then its envelopes placed on it. Lists per sign cost an allocation each,
+    // and most documents have no nonmanuals.
+    let mut all: Vec<Envelope> = Vec::new();
+    let mut shifts = Vec::with_capacity(clip.signs.len());
+    let mut shift = 0.0_f32;
+    let mut prev_from = 0;
+    for (sign, span) in performed.zip(clip.signs.iter_mut()) {
+        let from = all.len();
         let tiers = tier::tiers(&sign.nonmanual);
         let gaze = sign
             .nonmanual
@@ -281,50 +286,34 @@ fn apply_prepared(
         }
         let start = tiers_start(posture_time(sign, settings), seqs.iter().map(|s| s.1));
         for (seq, _) in &seqs {
-            envelope::layout_sequence(seq, start, &settings.tokens, true, &mut envs);
+            envelope::layout_sequence(seq, start, &settings.tokens, true, &mut all);
         }
-        let natural = envs.iter().map(Envelope::end).fold(0.0_f32, f32::max);
-        let manual = (span.end - span.start).max(0.0);
-        signs.push((envs, natural.max(manual)));
-    }
-
-    // New sign spans: each sign as long as its manual part or its nonmanuals.
-    let mut shifts = Vec::with_capacity(signs.len());
-    let mut shift = 0.0_f32;
-    for ((_, len), span) in signs.iter().zip(clip.signs.iter_mut()) {
+        let natural = all[from..]
+            .iter()
+            .map(Envelope::end)
+            .fold(0.0_f32, f32::max);
         let (old_start, old_end) = (span.start, span.end);
+        let len = natural.max((old_end - old_start).max(0.0));
         span.start = old_start + shift;
-        let extra = (*len - (old_end - old_start)).max(0.0);
+        let extra = (len - (old_end - old_start)).max(0.0);
         shifts.push(pose::Hold {
             old_end,
             shift,
             extra,
         });
         shift += extra;
-        span.end = span.start + *len;
+        span.end = span.start + len;
+        let (before, envs) = all.split_at_mut(from);
+        for e in envs.iter_mut() {
+            e.start += span.start;
+        }
+        envelope::anchor_tails(envs, span.start, span.start + len);
+        envelope::continue_held(&mut before[prev_from..], envs);
+        prev_from = from;
     }
     if shift > 0.0 {
         pose::retime(clip, &shifts);
         clip.duration += shift;
-    }
-
-    let mut placed: Vec<Vec<Envelope>> = Vec::with_capacity(signs.len());
-    for ((mut envs, len), span) in signs.into_iter().zip(&clip.signs) {
-        for e in &mut envs {
-            e.start += span.start;
-        }
-        envelope::anchor_tails(&mut envs, span.start, span.start + len);
-        placed.push(envs);
-    }
-    for k in 1..placed.len() {
-        let (before, after) = placed.split_at_mut(k);
-        if let (Some(prev), Some(next)) = (before.last_mut(), after.first_mut()) {
-            envelope::continue_held(prev, next);
-        }
-    }
-    let mut all: Vec<Envelope> = Vec::with_capacity(placed.iter().map(Vec::len).sum());
-    for envs in placed {
-        all.extend(envs);
     }
 
     // Without envelopes every channel is 0 and no bone turns: the key times are not needed.
