@@ -372,14 +372,19 @@ fn key_times(duration: f32, rate: f32, envs: &[Envelope]) -> Vec<f32> {
     };
     let rate = crate::keying::clamp_rate(rate);
     let keep = |x: &f32| x.is_finite() && *x >= 0.0 && *x <= d;
-    let mut extra: Vec<f32> = Vec::with_capacity(envs.len() * 6);
+    // The boundaries kept, as their `total_cmp` keys: sorting and merging compare integers.
+    let mut extra: Vec<i32> = Vec::with_capacity(envs.len() * 6);
     for e in envs {
         let a1 = e.start + e.attack;
         let r0 = e.release_start();
         let r1 = e.end();
-        extra.extend([e.start - 1e-3, e.start, a1, r0, r1, r1 + 1e-3]);
+        extra.extend(
+            [e.start - 1e-3, e.start, a1, r0, r1, r1 + 1e-3]
+                .into_iter()
+                .filter(keep)
+                .map(order_key),
+        );
     }
-    extra.retain(keep);
     sort_nearly_sorted(&mut extra);
     // Bounded: a clip is minutes long at most, and the count grows with it only linearly.
     let n = (d * rate).ceil() as usize;
@@ -397,39 +402,54 @@ fn key_times(duration: f32, rate: f32, envs: &[Envelope]) -> Vec<f32> {
     let mut rest = extra.as_slice();
     for i in 0..=n {
         let g = (i as f32 / rate).min(d);
+        let gk = order_key(g);
         while let Some((&x, tail)) = rest.split_first()
-            && x.total_cmp(&g).is_lt()
+            && x < gk
         {
-            keep_apart(x, &mut t);
+            keep_apart(from_order_key(x), &mut t);
             rest = tail;
         }
         keep_apart(g, &mut t);
     }
     for &x in rest {
-        keep_apart(x, &mut t);
+        keep_apart(from_order_key(x), &mut t);
     }
     t
 }
 
-/// Sorts times by `total_cmp` (under which equal times are the same bits: every sort gives
-/// the same list). Envelopes come sign by sign, each with its boundaries in order, so the
-/// list is nearly sorted: insertion moves each time past the few it overlaps (up to 10 moves a
-/// time on the corpus). Past n·log2(n) moves, the order of the general sort's comparisons,
-/// that sort finishes instead.
-fn sort_nearly_sorted(xs: &mut [f32]) {
+/// The integer whose order is `f32::total_cmp`'s: the bits, with those after the sign
+/// flipped in negative numbers (what `total_cmp` does to both sides of every comparison).
+#[inline]
+fn order_key(x: f32) -> i32 {
+    let k = x.to_bits() as i32;
+    k ^ (((k >> 31) as u32) >> 1) as i32
+}
+
+/// The time of an [`order_key`] (the flip is its own inverse).
+#[inline]
+fn from_order_key(k: i32) -> f32 {
+    f32::from_bits((k ^ (((k >> 31) as u32) >> 1) as i32) as u32)
+}
+
+/// Sorts the [`order_key`]s of times (equal keys are the same bits: every sort gives the same
+/// list). Envelopes come sign by sign, each with its boundaries in order, so the list is
+/// nearly sorted: insertion moves each time past the few it overlaps (up to 10 moves a time
+/// on the corpus). Past n·log2(n) moves, the order of the general sort's comparisons, that
+/// sort finishes instead.
+fn sort_nearly_sorted(xs: &mut [i32]) {
     let budget = xs.len() * xs.len().max(2).ilog2() as usize;
     let mut moves = 0;
     for i in 1..xs.len() {
         let x = xs[i];
         let mut j = i;
-        while j > 0 && x.total_cmp(&xs[j - 1]).is_lt() {
+        while j > 0 && x < xs[j - 1] {
             xs[j] = xs[j - 1];
             j -= 1;
         }
         xs[j] = x;
         moves += i - j;
         if moves > budget {
-            xs.sort_by(f32::total_cmp);
+            xs.sort_unstable();
             return;
         }
     }
@@ -926,12 +946,14 @@ pub(crate) mod tests {
             if case % 10 == 9 {
                 xs.reverse();
             }
-            xs.extend([0.0, -0.0, f32::NAN]);
+            xs.extend([0.0, -0.0, f32::NAN, -f32::NAN, -1.5, f32::INFINITY]);
             let mut want = xs.clone();
             want.sort_by(f32::total_cmp);
-            sort_nearly_sorted(&mut xs);
+            let mut keys: Vec<i32> = xs.iter().copied().map(order_key).collect();
+            sort_nearly_sorted(&mut keys);
             let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(&xs), bits(&want), "case {case}");
+            let sorted: Vec<f32> = keys.into_iter().map(from_order_key).collect();
+            assert_eq!(bits(&sorted), bits(&want), "case {case}");
         }
     }
 

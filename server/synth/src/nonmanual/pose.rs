@@ -443,13 +443,14 @@ fn next_change(sums: &Sums, i: usize, n: usize) -> usize {
 /// list they come from does not matter).
 fn merge_dedup(a: &[f32], b: &[f32], out: &mut Vec<f32>) {
     out.reserve(a.len() + b.len());
+    // The last time kept, at hand rather than read back from `out` (NaN, near no time, while
+    // there is none).
+    let mut last = out.last().copied().unwrap_or(f32::NAN);
     let mut push = |x: f32| {
-        if let Some(&l) = out.last()
-            && near(x, l)
-        {
-            return;
+        if !near(x, last) {
+            out.push(x);
+            last = x;
         }
-        out.push(x);
     };
     let (mut i, mut j) = (0, 0);
     while let (Some(&x), Some(&y)) = (a.get(i), b.get(j)) {
