@@ -122,10 +122,58 @@ pub struct Extent {
     pub end: f32,
 }
 
+/// What lays out on the timeline as a [`MorphItem`] of its shape does: the items themselves,
+/// and the definitions that a sign's tiers borrow from the avatar's (`tier::Definition`).
+pub trait Layout {
+    /// Lays the item out at `start`, appending envelopes to `out` (as [`layout_item`]).
+    fn layout(
+        &self,
+        start: f32,
+        tokens: &MorphTimes,
+        tail: bool,
+        out: &mut Vec<Envelope>,
+    ) -> Extent;
+    /// The [`Extent::attack`] that [`Layout::layout`] gives, without laying out.
+    fn attack(&self, tokens: &MorphTimes) -> f32;
+}
+
+impl Layout for MorphItem {
+    fn layout(
+        &self,
+        start: f32,
+        tokens: &MorphTimes,
+        tail: bool,
+        out: &mut Vec<Envelope>,
+    ) -> Extent {
+        layout_item(self, start, tokens, tail, out)
+    }
+
+    fn attack(&self, tokens: &MorphTimes) -> f32 {
+        item_attack(self, tokens)
+    }
+}
+
+/// Items in sequence, as a `MorphItem::Sequence` of them.
+impl Layout for &[MorphItem] {
+    fn layout(
+        &self,
+        start: f32,
+        tokens: &MorphTimes,
+        tail: bool,
+        out: &mut Vec<Envelope>,
+    ) -> Extent {
+        layout_sequence(self, start, tokens, tail, out)
+    }
+
+    fn attack(&self, tokens: &MorphTimes) -> f32 {
+        first_attack(self, tokens)
+    }
+}
+
 /// Lays out `items` as a sequence starting at `start`, appending envelopes to `out`; `tail`
 /// marks the envelopes of the last item (recursively) as the tier's tail.
-pub fn layout_sequence(
-    items: &[MorphItem],
+pub fn layout_sequence<I: Layout>(
+    items: &[I],
     start: f32,
     tokens: &MorphTimes,
     tail: bool,
@@ -135,7 +183,7 @@ pub fn layout_sequence(
     let mut t = start;
     let n = items.len();
     for (i, item) in items.iter().enumerate() {
-        let e = layout_item(item, t, tokens, tail && i + 1 == n, out);
+        let e = item.layout(t, tokens, tail && i + 1 == n, out);
         if i == 0 {
             ext.attack = e.attack;
         }
@@ -147,8 +195,15 @@ pub fn layout_sequence(
 }
 
 /// The [`Extent::attack`] that [`layout_sequence`] gives `items`, without laying them out.
-pub fn first_attack(items: &[MorphItem], tokens: &MorphTimes) -> f32 {
-    items.first().map_or(0.0, |item| item_attack(item, tokens))
+pub fn first_attack<I: Layout>(items: &[I], tokens: &MorphTimes) -> f32 {
+    items.first().map_or(0.0, |item| item.attack(tokens))
+}
+
+/// The [`Extent::attack`] that [`layout_parallel`] gives `items`.
+pub fn parallel_attack<I: Layout>(items: &[I], tokens: &MorphTimes) -> f32 {
+    items
+        .iter()
+        .fold(0.0, |a, it| f32::max(a, it.attack(tokens)))
 }
 
 /// The [`Extent::attack`] that [`layout_item`] gives `item`.
@@ -156,9 +211,7 @@ fn item_attack(item: &MorphItem, tokens: &MorphTimes) -> f32 {
     match item {
         MorphItem::Morph(m) => phase_seconds(m.timing.attack, tokens),
         MorphItem::Sequence(items) => first_attack(items, tokens),
-        MorphItem::Parallel(items) => items
-            .iter()
-            .fold(0.0, |a, it| f32::max(a, item_attack(it, tokens))),
+        MorphItem::Parallel(items) => parallel_attack(items, tokens),
     }
 }
 
@@ -182,19 +235,27 @@ pub fn layout_item(
             ext
         }
         MorphItem::Sequence(items) => layout_sequence(items, start, tokens, tail, out),
-        MorphItem::Parallel(items) => {
-            // All start together; the group's attack is its longest, and the next item starts
-            // when the last member starts its release (§3.3).
-            let mut ext = Extent::default();
-            for it in items {
-                let e = layout_item(it, start, tokens, tail, out);
-                ext.attack = ext.attack.max(e.attack);
-                ext.next = ext.next.max(e.next);
-                ext.end = ext.end.max(e.end);
-            }
-            ext
-        }
+        MorphItem::Parallel(items) => layout_parallel(items, start, tokens, tail, out),
     }
+}
+
+/// Lays out `items` as a group starting together at `start`: the group's attack is its
+/// longest, and the next item starts when the last member starts its release (§3.3).
+pub fn layout_parallel<I: Layout>(
+    items: &[I],
+    start: f32,
+    tokens: &MorphTimes,
+    tail: bool,
+    out: &mut Vec<Envelope>,
+) -> Extent {
+    let mut ext = Extent::default();
+    for it in items {
+        let e = it.layout(start, tokens, tail, out);
+        ext.attack = ext.attack.max(e.attack);
+        ext.next = ext.next.max(e.next);
+        ext.end = ext.end.max(e.end);
+    }
+    ext
 }
 
 /// The envelope of one `<morph>` starting at `start`.

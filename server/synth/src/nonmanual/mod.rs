@@ -45,7 +45,7 @@ pub mod tier;
 
 use signcast_avatar::Avatar;
 use signcast_avatar::config::{Config, MorphTimes};
-use signcast_avatar::nonmanuals::{MorphItem, Nonmanuals, is_pseudomorph};
+use signcast_avatar::nonmanuals::{Nonmanuals, is_pseudomorph};
 use signcast_clip::{Clip, Curve, MorphTrack};
 use signcast_sigml::document::Document;
 
@@ -262,21 +262,21 @@ fn apply_prepared(
                     g.code().to_string(),
                 )
             });
-        let mut seqs: Vec<(Vec<MorphItem>, f32)> = Vec::new();
+        let mut seqs: Vec<(Vec<tier::Step<'_>>, f32)> = Vec::new();
         for steps in tiers {
-            let mut seq: Vec<MorphItem> = Vec::new();
+            let mut seq = Vec::new();
             for step in steps {
                 let mut par = Vec::new();
                 for code in step {
                     match tier::resolve(&code, defs, gaze.as_ref()) {
-                        Ok(items) if !items.is_empty() => par.push(MorphItem::Sequence(items)),
+                        Ok(def) if !def.is_empty() => par.push(def),
                         Ok(_) => {}
                         Err(Some(w)) => report.warnings.push(format!("sign {:?}: {w}", sign.gloss)),
                         Err(None) => {}
                     }
                 }
                 if !par.is_empty() {
-                    seq.push(MorphItem::Parallel(par));
+                    seq.push(tier::Step(par));
                 }
             }
             if !seq.is_empty() {

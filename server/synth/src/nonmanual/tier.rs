@@ -5,10 +5,15 @@
 //! A tier becomes a sequence of steps; a step (one item, or a `*_par` group) plays its items
 //! together, each item its definition in sequence.
 
+use std::borrow::Cow;
+
+use signcast_avatar::config::MorphTimes;
 use signcast_avatar::nonmanuals::{
     MorphItem, MorphSpec, NonmanualKind, Nonmanuals, Timing, split_sampa,
 };
 use signcast_sigml::document::{FacialItem, MouthingItem, Nonmanual, Tier};
+
+use super::envelope::{self, Envelope, Extent, Layout};
 
 /// One SiGML nonmanual code to look up.
 #[derive(Debug, Clone, PartialEq)]
@@ -59,45 +64,122 @@ pub fn tiers(nm: &Nonmanual) -> Vec<Vec<Vec<Code>>> {
     .collect()
 }
 
-/// Resolves one code to its definition (a sequence of morph items). `None` with a message
-/// when nothing animates it; `Some(empty)` for a silent no-op (empty definitions, meta).
-pub fn resolve(
+/// One code's definition, borrowed from the avatar's where it is theirs (copies of their
+/// items cost more than laying them out): it plays as a sequence of its items, a mouth
+/// picture's as a sequence of its phonemes, each a sequence of its items.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Definition<'a> {
+    Items(Cow<'a, [MorphItem]>),
+    Phonemes(Vec<&'a [MorphItem]>),
+}
+
+impl Definition<'_> {
+    /// Whether it animates nothing.
+    pub fn is_empty(&self) -> bool {
+        match self {
+            Self::Items(items) => items.is_empty(),
+            Self::Phonemes(phonemes) => phonemes.is_empty(),
+        }
+    }
+
+    /// Every `<morph>` in it, depth first in order.
+    pub fn morphs(&self) -> Vec<&MorphSpec> {
+        let items: &[MorphItem] = match self {
+            Self::Items(items) => items,
+            Self::Phonemes(phonemes) => {
+                return phonemes
+                    .iter()
+                    .flat_map(|p| p.iter().flat_map(MorphItem::morphs))
+                    .collect();
+            }
+        };
+        items.iter().flat_map(MorphItem::morphs).collect()
+    }
+}
+
+impl Layout for Definition<'_> {
+    fn layout(
+        &self,
+        start: f32,
+        tokens: &MorphTimes,
+        tail: bool,
+        out: &mut Vec<Envelope>,
+    ) -> Extent {
+        match self {
+            Self::Items(items) => envelope::layout_sequence(items, start, tokens, tail, out),
+            Self::Phonemes(phonemes) => {
+                envelope::layout_sequence(phonemes, start, tokens, tail, out)
+            }
+        }
+    }
+
+    fn attack(&self, tokens: &MorphTimes) -> f32 {
+        match self {
+            Self::Items(items) => envelope::first_attack(items, tokens),
+            Self::Phonemes(phonemes) => envelope::first_attack(phonemes, tokens),
+        }
+    }
+}
+
+/// One step of a tier: the definitions of its codes, played together.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Step<'a>(pub Vec<Definition<'a>>);
+
+impl Layout for Step<'_> {
+    fn layout(
+        &self,
+        start: f32,
+        tokens: &MorphTimes,
+        tail: bool,
+        out: &mut Vec<Envelope>,
+    ) -> Extent {
+        envelope::layout_parallel(&self.0, start, tokens, tail, out)
+    }
+
+    fn attack(&self, tokens: &MorphTimes) -> f32 {
+        envelope::parallel_attack(&self.0, tokens)
+    }
+}
+
+/// Resolves one code to its definition. `None` with a message when nothing animates it; an
+/// empty one for a silent no-op (empty definitions, meta).
+pub fn resolve<'a>(
     code: &Code,
-    defs: &Nonmanuals,
+    defs: &'a Nonmanuals,
     gaze: Option<&Code>,
-) -> Result<Vec<MorphItem>, Option<String>> {
+) -> Result<Definition<'a>, Option<String>> {
     match code {
-        Code::Meta => Ok(Vec::new()),
+        Code::Meta => Ok(Definition::Items(Cow::Borrowed(&[]))),
         Code::Picture(sampa) => {
             let mut out = Vec::new();
             let mut missing = Vec::new();
             for p in split_sampa(sampa) {
                 match defs.phoneme(&p) {
-                    Some(e) => out.push(MorphItem::Sequence(e.items.clone())),
+                    Some(e) => out.push(e.items.as_slice()),
                     None => missing.push(p),
                 }
             }
             if missing.is_empty() {
-                Ok(out)
+                Ok(Definition::Phonemes(out))
             } else if out.is_empty() {
                 Err(Some(format!(
                     "mouth picture {sampa:?}: no phoneme defined for this avatar -- ignored"
                 )))
             } else {
                 // Animgen skips phonemes without a definition (avatar-files.md §3.4).
-                Ok(out)
+                Ok(Definition::Phonemes(out))
             }
         }
         Code::Named(kind, name) => {
             let entry = defs.get(*kind, name);
             if let Some(e) = entry.filter(|e| !e.items.is_empty()) {
-                return Ok(e.items.clone());
+                return Ok(Definition::Items(Cow::Borrowed(&e.items)));
             }
             if let Some(b) = builtin(*kind, name, defs, gaze) {
-                return Ok(b);
+                return Ok(Definition::Items(Cow::Owned(b)));
             }
             match entry {
-                Some(_) => Ok(Vec::new()),
+                Some(_) => Ok(Definition::Items(Cow::Borrowed(&[]))),
                 None => Err(Some(format!(
                     "nonmanual {kind} {name} not defined for this avatar -- ignored"
                 ))),
@@ -190,9 +272,9 @@ pub fn builtin(
         (K::BodyMovement, "ST") => Vec::new(),
         (K::HeadMovement, "LI") => {
             let g = gaze?;
-            let items = resolve(g, defs, None).ok()?;
+            let gazed = resolve(g, defs, None).ok()?;
             let mut head = Vec::new();
-            for m in items.iter().flat_map(MorphItem::morphs) {
+            for m in gazed.morphs() {
                 let (code, k) = match m.name.as_str() {
                     "LER" => ("HTRR", 0.5),
                     "LEU" => ("HTLF", -0.5),
@@ -241,14 +323,13 @@ mod tests {
     #[test]
     fn picture_splits_into_defined_phonemes_in_order() {
         let defs = Nonmanuals::parse(DEFS).unwrap();
-        let items = resolve(&Code::Picture("\"ma: q".into()), &defs, None).unwrap();
+        let def = resolve(&Code::Picture("\"ma: q".into()), &defs, None).unwrap();
         // m, a:, then q (undefined, skipped).
-        assert_eq!(items.len(), 2);
-        let names: Vec<String> = items
-            .iter()
-            .flat_map(MorphItem::morphs)
-            .map(|m| m.name.clone())
-            .collect();
+        let Definition::Phonemes(phonemes) = &def else {
+            panic!("{def:?}")
+        };
+        assert_eq!(phonemes.len(), 2);
+        let names: Vec<String> = def.morphs().iter().map(|m| m.name.clone()).collect();
         assert_eq!(names, ["mbp", "aaa"]);
         assert!(resolve(&Code::Picture("qqq".into()), &defs, None).is_err());
     }
@@ -265,8 +346,8 @@ mod tests {
         )
         .unwrap();
         assert!(
-            hd.iter()
-                .flat_map(MorphItem::morphs)
+            hd.morphs()
+                .iter()
                 .any(|m| m.name == "LEU" && m.amount < 0.0)
         );
         // LI follows the gaze: RI turns the head to the right at half the eyes' angle.
@@ -277,7 +358,7 @@ mod tests {
             Some(&gaze),
         )
         .unwrap();
-        let m: Vec<_> = li.iter().flat_map(MorphItem::morphs).collect();
+        let m = li.morphs();
         assert_eq!(m.len(), 1);
         assert_eq!((m[0].name.as_str(), m[0].amount), ("HTRR", 0.17));
         // Without gaze, LI stays the avatar's empty definition: silent.
@@ -287,7 +368,7 @@ mod tests {
                 &defs,
                 None
             ),
-            Ok(Vec::new())
+            Ok(Definition::Items(Cow::Borrowed(&[])))
         );
     }
 }
