@@ -96,14 +96,26 @@ impl Envelope {
             return 0.0;
         }
         if t < a1 && self.attack > 0.0 {
-            let k = ramp((t - a0) / self.attack);
-            return self.start_amount + (self.amount - self.start_amount) * k;
+            return self.attack_at(t);
         }
         if t <= r0 {
             return self.amount;
         }
+        self.release_at(t)
+    }
+
+    /// [`Envelope::at`] at a time of the attack (from `start`, before its end, `attack` > 0):
+    /// for a caller that knows where `t` is (the branch `at` takes there).
+    pub fn attack_at(&self, t: f32) -> f32 {
+        let k = ramp((t - self.start) / self.attack);
+        self.start_amount + (self.amount - self.start_amount) * k
+    }
+
+    /// [`Envelope::at`] at a time of the release (after [`Envelope::release_start`], to the
+    /// end, and not before the attack's end): the branch `at` takes there.
+    pub fn release_at(&self, t: f32) -> f32 {
         if self.release > 0.0 {
-            let k = ramp((t - r0) / self.release);
+            let k = ramp((t - self.release_start()) / self.release);
             self.amount + (self.end_amount - self.amount) * k
         } else {
             self.amount

@@ -592,17 +592,18 @@ pub(crate) fn envelope_sums(envs: &[&Envelope], times: &[f32]) -> Sums {
         if a >= b {
             continue;
         }
-        // Over the sustain the amount is the envelope's own: no need to evaluate it.
+        // Over the sustain the amount is the envelope's own: no need to evaluate it. Before
+        // it the times are the attack's (`at` would find them there), after it the release's.
         let held = e.held_range(&times[a..b]);
         let (vals, times) = (&mut vals[a - lo..b - lo], &times[a..b]);
         for (v, &t) in vals.iter_mut().zip(times).take(held.start) {
-            *v += e.at(t);
+            *v += e.attack_at(t);
         }
         for v in &mut vals[held.clone()] {
             *v += e.amount;
         }
         for (v, &t) in vals.iter_mut().zip(times).skip(held.end) {
-            *v += e.at(t);
+            *v += e.release_at(t);
         }
     }
     for &(a, b) in &union {
