@@ -52,6 +52,16 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
         .filter(|(_, p)| p[0].to_bits() != p[1].to_bits())
         .map(|(h, p)| (h, p[0]))
         .collect();
+    // Each hold's two keys, at the same times on every bone: whether they come in order is
+    // known once.
+    let hold_times: Vec<[f32; 2]> = held
+        .iter()
+        .map(|h| [h.old_end + h.shift, h.old_end + h.shift + h.extra])
+        .collect();
+    let hold_times_sorted = hold_times
+        .as_flattened()
+        .windows(2)
+        .all(|w| w[0].total_cmp(&w[1]).is_le());
     let mut hold_keys: Vec<(f32, Quat)> = Vec::with_capacity(2 * held.len());
     let mut mapped: Vec<f32> = Vec::new();
     for b in &mut clip.bones {
@@ -65,18 +75,15 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
         // (a few holds in many keys: walking there key by key cost more), then samples there
         // (and searches afresh where a hold goes back).
         let mut cursor = 0;
-        for h in &held {
+        for (h, &[y0, y1]) in held.iter().zip(&hold_times) {
             cursor += partition_near_front(&times[cursor..], |&k| k <= h.old_end);
             let q = c.sample_from(h.old_end, &mut cursor);
-            hold_keys.push((h.old_end + h.shift, q));
-            hold_keys.push((h.old_end + h.shift + h.extra, q));
+            hold_keys.push((y0, q));
+            hold_keys.push((y1, q));
         }
         // Stable, as the sort of all keys is: equal times keep the order they come in
         // (they come in order but where holds meet).
-        if !hold_keys
-            .windows(2)
-            .all(|w| w[0].0.total_cmp(&w[1].0).is_le())
-        {
+        if !hold_times_sorted {
             hold_keys.sort_by(|a, b| a.0.total_cmp(&b.0));
         }
         let last = times.last().copied().unwrap_or(0.0);
@@ -115,7 +122,10 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
             let mut from = 0;
             for &(y, q) in &hold_keys {
                 let at = from + partition_near_front(&moved[from..], |x| x.total_cmp(&y).is_le());
-                extend_apart(&mut t, &mut v, &moved[from..at], &values[from..at]);
+                // No keys between a hold's two (usually): no call.
+                if at > from {
+                    extend_apart(&mut t, &mut v, &moved[from..at], &values[from..at]);
+                }
                 if !t.last().is_some_and(|&l| near(y, l)) {
                     t.push(y);
                     v.push(q);
