@@ -621,6 +621,22 @@ pub(crate) fn envelope_sums(envs: &[&Envelope], times: &[f32]) -> Sums {
     Sums { lo, vals, outside }
 }
 
+/// The index of the first of `vs` that `same` rejects (`vs.len()` if none): eight at a time
+/// without branching (the sums hold over sustains and between envelopes), then one by one.
+pub(crate) fn first_not(vs: &[f32], same: impl Fn(f32) -> bool) -> usize {
+    let mut k = 0;
+    while let Some(Ok(w)) = vs.get(k..k + 8).map(<&[f32; 8]>::try_from) {
+        if w.iter().fold(false, |any, &v| any | !same(v)) {
+            break;
+        }
+        k += 8;
+    }
+    k + vs[k..]
+        .iter()
+        .position(|&v| !same(v))
+        .unwrap_or(vs.len() - k)
+}
+
 /// Keeps key `(ti, vi)` unless the line from the last kept key to the next key `(tn, vn)`
 /// passes within 1e-4 of it.
 #[inline(always)]
@@ -717,10 +733,7 @@ fn compress_sums(times: &[f32], sums: &Sums) -> Curve<f32> {
         while k < kb {
             let (vi, vn) = (vs[k], vs[k + 1]);
             if let Some(c) = held(lv, vi) {
-                let run = vs[k..=kb]
-                    .iter()
-                    .position(|&v| v != c)
-                    .unwrap_or(kb + 1 - k);
+                let run = first_not(&vs[k..=kb], |v| v == c);
                 if run >= 2 {
                     k += run - 1;
                     continue;

@@ -268,10 +268,11 @@ pub fn apply_pseudomorphs(clip: &mut Clip, envs: &[&Envelope], times: &[f32]) {
         }
     }
     let times_sorted = times.windows(2).all(|w| w[0].total_cmp(&w[1]).is_le());
+    let times_apart = times.windows(2).all(|w| !near(w[1], w[0]));
     let merged = |old: &[f32], t: &mut Vec<f32>| {
         t.clear();
         if times_sorted {
-            merge_dedup(times, old, t);
+            merge_dedup(times, old, times_apart, t);
         } else {
             t.extend(times.iter().chain(old));
             t.sort_by(f32::total_cmp);
@@ -433,13 +434,11 @@ fn next_change(sums: &Sums, i: usize, n: usize) -> usize {
     // Before the stored keys the sum is `outside`, as at `i` when `i` is there too.
     let mut j = (i + 1).max(lo);
     if j < hi {
-        match sums.vals[j - lo..hi - lo]
-            .iter()
-            .position(|v| v.to_bits() != bits)
-        {
-            Some(k) => return j + k,
-            None => j = hi,
+        let k = super::first_not(&sums.vals[j - lo..hi - lo], |v| v.to_bits() == bits);
+        if j + k < hi {
+            return j + k;
         }
+        j = hi;
     }
     if j < n && sums.outside.to_bits() != bits {
         j
@@ -450,32 +449,61 @@ fn next_change(sums: &Sums, i: usize, n: usize) -> usize {
 
 /// Two sorted lists merged and deduplicated as sorting their concatenation and
 /// `dedup_by(|a, b| near(*a, *b))` would (equal times are equal bits, so which
-/// list they come from does not matter).
-fn merge_dedup(a: &[f32], b: &[f32], out: &mut Vec<f32>) {
+/// list they come from does not matter), appended to `out` (empty, or ending before both
+/// lists). With `a_apart` (no two neighbours in `a` are
+/// [`near`]), a run of `a` goes in one copy after its first time: none of the others is near
+/// the time kept before it (the one before it, or one at most as late as that one).
+fn merge_dedup(a: &[f32], b: &[f32], a_apart: bool, out: &mut Vec<f32>) {
     out.reserve(a.len() + b.len());
-    // The last time kept, at hand rather than read back from `out` (NaN, near no time, while
-    // there is none).
     let mut last = out.last().copied().unwrap_or(f32::NAN);
-    let mut push = |x: f32| {
-        if !near(x, last) {
-            out.push(x);
-            last = x;
-        }
-    };
     let (mut i, mut j) = (0, 0);
     while let (Some(&x), Some(&y)) = (a.get(i), b.get(j)) {
         if y.total_cmp(&x).is_lt() {
-            push(y);
+            push_apart(out, &mut last, y);
             j += 1;
         } else {
-            push(x);
+            push_apart(out, &mut last, x);
             i += 1;
+            if a_apart {
+                let run = a[i..]
+                    .iter()
+                    .take_while(|z| !y.total_cmp(z).is_lt())
+                    .count();
+                copy_apart(out, &mut last, &a[i..i + run]);
+                i += run;
+            }
         }
     }
-    a[i.min(a.len())..]
-        .iter()
-        .chain(&b[j.min(b.len())..])
-        .for_each(|&x| push(x));
+    if let Some((&x, rest)) = a.get(i..).and_then(<[f32]>::split_first) {
+        push_apart(out, &mut last, x);
+        if a_apart {
+            copy_apart(out, &mut last, rest);
+        } else {
+            rest.iter().for_each(|&x| push_apart(out, &mut last, x));
+        }
+    }
+    for &y in b.get(j..).unwrap_or_default() {
+        push_apart(out, &mut last, y);
+    }
+}
+
+/// Appends `x` unless it is [`near`] the last time kept (`last`, kept at hand rather than read
+/// back from `out`; NaN, near no time, while there is none).
+#[inline]
+fn push_apart(out: &mut Vec<f32>, last: &mut f32, x: f32) {
+    if !near(x, *last) {
+        out.push(x);
+        *last = x;
+    }
+}
+
+/// Appends times known to be apart from each other and from the last time kept.
+#[inline]
+fn copy_apart(out: &mut Vec<f32>, last: &mut f32, xs: &[f32]) {
+    if let Some(&l) = xs.last() {
+        out.extend_from_slice(xs);
+        *last = l;
+    }
 }
 
 /// A rotation curve with keys that their neighbours interpolate closely dropped.
@@ -612,12 +640,28 @@ mod tests {
                 "case {case}"
             );
             let other: Vec<f32> = (0..case % 7).map(|k| k as f32 * t / 6.0).collect();
-            let mut merged = Vec::new();
-            merge_dedup(&times, &other, &mut merged);
             let mut sorted: Vec<f32> = times.iter().chain(&other).copied().collect();
             sorted.sort_by(f32::total_cmp);
             sorted.dedup_by(|a, b| near(*a, *b));
-            assert_eq!(merged, sorted, "case {case}");
+            // Near neighbours in `times` here and there: copied in runs where there are none.
+            for a_apart in [false, first_near == n] {
+                let mut merged = Vec::new();
+                merge_dedup(&times, &other, a_apart, &mut merged);
+                assert_eq!(merged, sorted, "case {case}");
+                merged.clear();
+                merge_dedup(&other, &times, false, &mut merged);
+                assert_eq!(merged, sorted, "case {case}, swapped");
+            }
+            // And times kept apart, as key times are, with the other list's near them.
+            let mut spread = times.clone();
+            spread.dedup_by(|a, b| near(*a, *b));
+            let close: Vec<f32> = spread.iter().step_by(3).map(|&x| x + 5e-6).collect();
+            let mut sorted: Vec<f32> = spread.iter().chain(&close).copied().collect();
+            sorted.sort_by(f32::total_cmp);
+            sorted.dedup_by(|a, b| near(*a, *b));
+            let mut merged = Vec::new();
+            merge_dedup(&spread, &close, true, &mut merged);
+            assert_eq!(merged, sorted, "case {case}, apart");
         }
     }
 
