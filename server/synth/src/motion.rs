@@ -149,8 +149,29 @@ enum FingerChange {
     /// A change of handshape: each joint's `to − from` on the short arc, so that the blend at
     /// every key is `from + s·delta`, normalised (what
     /// [`Quat::interpolate`](signcast_clip::Interpolate) computes, without the arc test and the
-    /// difference each time).
-    Blend(Vec<Quat>),
+    /// difference each time), four joints at a time (as many as both ends have).
+    Blend(Vec<BlendLanes>),
+}
+
+/// Four joints of a [`FingerChange::Blend`], one in each lane of the components' vectors
+/// ([`transposed`]): a blend's normalisation then takes one square root and four divisions
+/// for the four, not one of each per joint (measured: the blend per joint was over half of
+/// what evaluating a stroke cost). Past the last joint the lanes hold the identity, unmoved.
+#[derive(Debug, Clone, PartialEq)]
+struct BlendLanes {
+    from: [Vec4; 4],
+    delta: [Vec4; 4],
+}
+
+impl BlendLanes {
+    /// The four joints at progress `s`: `from + s·delta` normalised, each joint's components
+    /// in a vector. The operations of glam's `Quat` blend and `normalize` in their order, so
+    /// the same bits (its dot product sums `(x² + z²) + (y² + w²)`).
+    fn at(&self, s: Vec4) -> [Vec4; 4] {
+        let [x, y, z, w] = [0, 1, 2, 3].map(|c| self.from[c] + self.delta[c] * s);
+        let len = ((x * x + z * z) + (y * y + w * w)).sqrt();
+        transposed([x / len, y / len, z / len, w / len])
+    }
 }
 
 impl FingerChange {
@@ -158,15 +179,25 @@ impl FingerChange {
         if from == to {
             return FingerChange::Keep;
         }
-        FingerChange::Blend(
-            from.iter()
-                .zip(to)
-                .map(|(&a, &b)| {
-                    let b = if a.dot(b) < 0.0 { -b } else { b };
-                    b - a
-                })
-                .collect(),
-        )
+        let joints = from.len().min(to.len());
+        let joint = |k: usize| match (from.get(k), to.get(k)) {
+            (Some(&a), Some(&b)) => {
+                let b = if a.dot(b) < 0.0 { -b } else { b };
+                (Vec4::from(a), Vec4::from(b - a))
+            }
+            _ => (Vec4::W, Vec4::ZERO),
+        };
+        let lanes = (0..joints)
+            .step_by(4)
+            .map(|k| {
+                let four = [0, 1, 2, 3].map(|i| joint(k + i));
+                BlendLanes {
+                    from: transposed(four.map(|j| j.0)),
+                    delta: transposed(four.map(|j| j.1)),
+                }
+            })
+            .collect();
+        FingerChange::Blend(lanes)
     }
 }
 
@@ -356,6 +387,7 @@ impl Item {
                 copy_pose(out, start, fingers);
                 let inv = start.rot.inverse();
                 let mut p = pool.pop().unwrap_or_else(empty_pose);
+                let mut fresh = true;
                 for (part, &keeps) in parts.iter().zip(keeps_fingers) {
                     // A part that leaves the handshape as it started changes no finger: its
                     // fingers are not even evaluated.
@@ -364,7 +396,8 @@ impl Item {
                     out.wrist += p.wrist - start.wrist;
                     out.rot = (p.rot * inv) * out.rot;
                     if changes_fingers && p.fingers != start.fingers {
-                        add_change(&mut out.fingers, &p.fingers, &start.fingers);
+                        add_change(&mut out.fingers, &p.fingers, &start.fingers, fresh);
+                        fresh = false;
                     }
                 }
                 pool.push(p);
@@ -379,31 +412,37 @@ impl Item {
 /// components' vectors: the operations of glam's two products in their order, so the same
 /// bits, without the shuffles each product makes of its quaternions (measured: a third of the
 /// instructions, the products having been most of what evaluating a parallel group costs).
-fn add_change(out: &mut [Quat], part: &[Quat], start: &[Quat]) {
+///
+/// `fresh`: `out` holds `start` as it is (no part has added a change yet), so that its lanes
+/// are those of `start`, not gathered again.
+fn add_change(out: &mut [Quat], part: &[Quat], start: &[Quat], fresh: bool) {
     let n = out.len().min(part.len()).min(start.len());
     let whole = n - n % 4;
     let (out, rest) = out[..n].split_at_mut(whole);
-    let lanes = |q: &[Quat]| {
-        let [x, y, z, w] = [0, 1, 2, 3].map(|k| Vec4::from(q[k]));
-        let m = Mat4::from_cols(x, y, z, w).transpose();
-        [m.x_axis, m.y_axis, m.z_axis, m.w_axis]
-    };
+    let lanes = |q: &[Quat]| transposed([0, 1, 2, 3].map(|k| Vec4::from(q[k])));
     for ((f, p), s) in out
         .chunks_exact_mut(4)
         .zip(part.chunks_exact(4))
         .zip(start.chunks_exact(4))
     {
-        let [sx, sy, sz, sw] = lanes(s);
+        let s = lanes(s);
+        let [sx, sy, sz, sw] = s;
         let change = lane_product(lanes(p), [-sx, -sy, -sz, sw]);
-        let [x, y, z, w] = lane_product(change, lanes(f));
-        let m = Mat4::from_cols(x, y, z, w).transpose();
-        for (q, c) in f.iter_mut().zip([m.x_axis, m.y_axis, m.z_axis, m.w_axis]) {
+        let now = if fresh { s } else { lanes(f) };
+        for (q, c) in f.iter_mut().zip(transposed(lane_product(change, now))) {
             *q = Quat::from_vec4(c);
         }
     }
     for ((f, p), s) in rest.iter_mut().zip(&part[whole..]).zip(&start[whole..]) {
         *f = (*p * s.inverse()) * *f;
     }
+}
+
+/// The four vectors' components as four vectors, the x's, the y's, the z's and the w's (and
+/// back again).
+fn transposed(v: [Vec4; 4]) -> [Vec4; 4] {
+    let m = Mat4::from_cols(v[0], v[1], v[2], v[3]).transpose();
+    [m.x_axis, m.y_axis, m.z_axis, m.w_axis]
 }
 
 /// The quaternion products `l · r` of four pairs, their x, y, z and w components each a
@@ -762,12 +801,14 @@ impl Stroke {
             }
         };
         if fingers {
-            out.fingers.clear();
             match &self.fingers {
                 // A copy, not one blend per finger joint per key (the blend of equal rotations
                 // differs from them by rounding only).
-                FingerChange::Keep => out.fingers.extend_from_slice(&self.from.fingers),
-                FingerChange::Blend(delta) => {
+                FingerChange::Keep => {
+                    out.fingers.clear();
+                    out.fingers.extend_from_slice(&self.from.fingers);
+                }
+                FingerChange::Blend(lanes) => {
                     // A handshape changing on the way leads the wrist; one changing in place
                     // keeps the move's profile (measured on `temple`, `welcome`, `quote`).
                     let s = if self.lead || self.travels() {
@@ -775,13 +816,22 @@ impl Stroke {
                     } else {
                         s
                     };
-                    out.fingers.extend(
-                        self.from
-                            .fingers
-                            .iter()
-                            .zip(delta)
-                            .map(|(&a, &d)| (a + d * s).normalize()),
-                    )
+                    let s = Vec4::splat(s);
+                    // Mostly the length the last key left: nothing to do but overwrite.
+                    let joints = self.from.fingers.len().min(self.to.fingers.len());
+                    out.fingers.resize(joints, Quat::IDENTITY);
+                    let mut whole = out.fingers.chunks_exact_mut(4);
+                    for (f, l) in (&mut whole).zip(lanes) {
+                        for (f, q) in f.iter_mut().zip(l.at(s)) {
+                            *f = Quat::from_vec4(q);
+                        }
+                    }
+                    let rest = whole.into_remainder();
+                    if let Some(l) = lanes.get(joints / 4).filter(|_| !rest.is_empty()) {
+                        for (f, q) in rest.iter_mut().zip(l.at(s)) {
+                            *f = Quat::from_vec4(q);
+                        }
+                    }
                 }
             }
         }
@@ -2451,29 +2501,39 @@ mod tests {
     use super::*;
     use signcast_clip::Interpolate;
 
+    fn bits(v: &[Quat]) -> Vec<[u32; 4]> {
+        v.iter().map(|q| q.to_array().map(f32::to_bits)).collect()
+    }
+
+    fn some_rotation(k: usize) -> Quat {
+        let k = k as f32;
+        Quat::from_euler(glam::EulerRot::XYZ, 0.3 * k - 1.0, 0.7 - 0.2 * k, 0.11 * k)
+    }
+
     /// A parallel part's finger change added four joints at a time is bit for bit what the
-    /// two quaternion products per joint give, for every count of joints.
+    /// two quaternion products per joint give, for every count of joints, onto fingers that
+    /// are the start's and onto others.
     #[test]
     fn finger_changes_in_lanes_are_the_products_bit_for_bit() {
-        let q = |k: usize| {
-            let k = k as f32;
-            Quat::from_euler(glam::EulerRot::XYZ, 0.3 * k - 1.0, 0.7 - 0.2 * k, 0.11 * k)
-        };
+        let q = some_rotation;
         for n in 0..11 {
             let part: Vec<Quat> = (0..n).map(|k| q(k + 3)).collect();
             let start: Vec<Quat> = (0..n).map(|k| q(2 * k + 1)).collect();
-            let mut out: Vec<Quat> = (0..n).map(|k| q(5 * k)).collect();
-            let want: Vec<Quat> = out
-                .iter()
-                .zip(&part)
-                .zip(&start)
-                .map(|((f, p), s)| (*p * s.inverse()) * *f)
-                .collect();
-            add_change(&mut out, &part, &start);
-            let bits = |v: &[Quat]| -> Vec<[u32; 4]> {
-                v.iter().map(|q| q.to_array().map(f32::to_bits)).collect()
-            };
-            assert_eq!(bits(&out), bits(&want), "{n} joints");
+            for fresh in [false, true] {
+                let mut out: Vec<Quat> = if fresh {
+                    start.clone()
+                } else {
+                    (0..n).map(|k| q(5 * k)).collect()
+                };
+                let want: Vec<Quat> = out
+                    .iter()
+                    .zip(&part)
+                    .zip(&start)
+                    .map(|((f, p), s)| (*p * s.inverse()) * *f)
+                    .collect();
+                add_change(&mut out, &part, &start, fresh);
+                assert_eq!(bits(&out), bits(&want), "{n} joints");
+            }
         }
     }
 
@@ -2487,8 +2547,9 @@ mod tests {
     }
 
     /// A stroke that changes the handshape blends each finger joint as the clip's quaternion
-    /// interpolation does (short arc, normalised), bit for bit, across a hemisphere flip; one
-    /// that keeps it copies the fingers.
+    /// interpolation does (short arc, normalised), bit for bit, across a hemisphere flip and
+    /// for every count of joints (four at a time and the rest), into a finger buffer longer
+    /// or shorter than that; one that keeps it copies the fingers.
     #[test]
     fn a_handshape_change_blends_each_joint_on_the_short_arc() {
         let pose = |fingers: Vec<Quat>| HandPose {
@@ -2496,36 +2557,35 @@ mod tests {
             rot: Quat::IDENTITY,
             fingers,
         };
-        let a = vec![
-            Quat::from_rotation_z(0.1),
-            Quat::from_rotation_x(0.7),
-            Quat::IDENTITY,
-        ];
-        let b = vec![
-            -Quat::from_rotation_z(0.9),
-            Quat::from_rotation_y(-0.4),
-            Quat::from_rotation_x(1.2),
-        ];
-        let s = Stroke::new(
-            0.0,
-            1.0,
-            pose(a.clone()),
-            pose(b.clone()),
-            Path::Line,
-            Profile::Linear,
-        );
-        for k in 0..=10 {
-            let t = k as f32 / 10.0;
-            let want: Vec<Quat> = a
-                .iter()
-                .zip(&b)
-                .map(|(&x, &y)| Quat::interpolate(x, y, t))
+        for n in 1..11 {
+            let a: Vec<Quat> = (0..n).map(|k| some_rotation(3 * k)).collect();
+            // Every third joint the other way round: blended on the short arc.
+            let b: Vec<Quat> = (0..n)
+                .map(|k| some_rotation(3 * k + 2) * if k % 3 == 0 { -1.0 } else { 1.0 })
                 .collect();
-            assert_eq!(s.eval(t).fingers, want, "t {t}");
+            let s = Stroke::new(
+                0.0,
+                1.0,
+                pose(a.clone()),
+                pose(b.clone()),
+                Path::Line,
+                Profile::Linear,
+            );
+            let mut out = pose(vec![Quat::IDENTITY; 6]);
+            for k in 0..=10 {
+                let t = k as f32 / 10.0;
+                let want: Vec<Quat> = a
+                    .iter()
+                    .zip(&b)
+                    .map(|(&x, &y)| Quat::interpolate(x, y, t))
+                    .collect();
+                s.eval_into(t, &mut out);
+                assert_eq!(bits(&out.fingers), bits(&want), "{n} joints, t {t}");
+            }
+            let mut held = s.clone();
+            held.set_to(pose(a.clone()));
+            assert_eq!(held.eval(0.5).fingers, a);
         }
-        let mut held = s.clone();
-        held.set_to(pose(a.clone()));
-        assert_eq!(held.eval(0.5).fingers, a);
     }
 
     /// Keyed evaluation skips the fingers only while the item in force leaves them as they
