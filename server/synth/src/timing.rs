@@ -238,8 +238,9 @@ impl Profile {
 fn tabled(table: &[f32; 11], u: f32) -> f32 {
     let x = u * 10.0;
     // The cast truncates, which is the floor at and above 0 and saturates to 0 below as the
-    // floor would (`floor` is a libm call without SSE4.1).
-    let i = (x as usize).min(9);
+    // floor would (`floor` is a libm call without SSE4.1). To `i32`, not `usize`: a float's
+    // conversion to a 64-bit unsigned takes two conversions and a sign test.
+    let i = (x as i32).clamp(0, 9) as usize;
     let f = x - i as f32;
     table[i] + (table[i + 1] - table[i]) * f
 }
