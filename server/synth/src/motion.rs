@@ -426,8 +426,7 @@ fn add_change(out: &mut [Quat], part: &[Quat], start: &[Quat], fresh: bool) {
         .zip(start.chunks_exact(4))
     {
         let s = lanes(s);
-        let [sx, sy, sz, sw] = s;
-        let change = lane_product(lanes(p), [-sx, -sy, -sz, sw]);
+        let change = lane_product_conjugate(lanes(p), s);
         let now = if fresh { s } else { lanes(f) };
         for (q, c) in f.iter_mut().zip(transposed(lane_product(change, now))) {
             *q = Quat::from_vec4(c);
@@ -455,6 +454,20 @@ fn lane_product(l: [Vec4; 4], r: [Vec4; 4]) -> [Vec4; 4] {
         (lw * ry - lx * rz) + (lz * rx + ly * rw),
         (lx * ry + lw * rz) + (lz * rw - ly * rx),
         (lw * rw - lx * rx) + (-(lz * rz) - ly * ry),
+    ]
+}
+
+/// [`lane_product`] of `l` and the conjugates of `r` (the inverses of unit quaternions): its
+/// sums with the negations of `r`'s x, y and z folded into them (`a·(−b) = −(a·b)` and
+/// `a + (−b) = a − b` exactly), so the same bits without negating `r` (four registers fewer
+/// held in the loop of [`add_change`]).
+fn lane_product_conjugate(l: [Vec4; 4], r: [Vec4; 4]) -> [Vec4; 4] {
+    let ([lx, ly, lz, lw], [rx, ry, rz, rw]) = (l, r);
+    [
+        (lx * rw - lw * rx) + (lz * ry - ly * rz),
+        (lx * rz - lw * ry) + (ly * rw - lz * rx),
+        (lz * rw + ly * rx) - (lx * ry + lw * rz),
+        (lw * rw + lx * rx) + (lz * rz + ly * ry),
     ]
 }
 
