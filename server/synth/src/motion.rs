@@ -384,7 +384,9 @@ impl Item {
                 keeps_fingers,
                 ..
             } => {
-                copy_pose(out, start, fingers);
+                // The fingers are the start's once no part changes them; the first that does
+                // writes them whole (not copied first to be overwritten).
+                copy_pose(out, start, false);
                 let inv = start.rot.inverse();
                 let mut p = pool.pop().unwrap_or_else(empty_pose);
                 let mut fresh = true;
@@ -401,6 +403,10 @@ impl Item {
                     }
                 }
                 pool.push(p);
+                if fingers && fresh {
+                    out.fingers.clear();
+                    out.fingers.extend_from_slice(&start.fingers);
+                }
                 out.rot = out.rot.normalize();
             }
         }
@@ -413,9 +419,16 @@ impl Item {
 /// bits, without the shuffles each product makes of its quaternions (measured: a third of the
 /// instructions, the products having been most of what evaluating a parallel group costs).
 ///
-/// `fresh`: `out` holds `start` as it is (no part has added a change yet), so that its lanes
-/// are those of `start`, not gathered again.
-fn add_change(out: &mut [Quat], part: &[Quat], start: &[Quat], fresh: bool) {
+/// `fresh`: no part has added a change yet, so that `out` is to be `start` with this change and
+/// is not read: the lanes of `f` are those of `start`, not gathered again, and `start` need
+/// not be copied into it first.
+fn add_change(out: &mut Vec<Quat>, part: &[Quat], start: &[Quat], fresh: bool) {
+    if fresh {
+        // Mostly the length the last key left.
+        out.resize(start.len(), Quat::IDENTITY);
+        let reached = part.len().min(start.len());
+        out[reached..].copy_from_slice(&start[reached..]);
+    }
     let n = out.len().min(part.len()).min(start.len());
     let whole = n - n % 4;
     let (out, rest) = out[..n].split_at_mut(whole);
@@ -433,7 +446,8 @@ fn add_change(out: &mut [Quat], part: &[Quat], start: &[Quat], fresh: bool) {
         }
     }
     for ((f, p), s) in rest.iter_mut().zip(&part[whole..]).zip(&start[whole..]) {
-        *f = (*p * s.inverse()) * *f;
+        let now = if fresh { *s } else { *f };
+        *f = (*p * s.inverse()) * now;
     }
 }
 
@@ -2525,7 +2539,7 @@ mod tests {
 
     /// A parallel part's finger change added four joints at a time is bit for bit what the
     /// two quaternion products per joint give, for every count of joints, onto fingers that
-    /// are the start's and onto others.
+    /// are the start's (a fresh change, into a buffer holding anything) and onto others.
     #[test]
     fn finger_changes_in_lanes_are_the_products_bit_for_bit() {
         let q = some_rotation;
@@ -2533,17 +2547,23 @@ mod tests {
             let part: Vec<Quat> = (0..n).map(|k| q(k + 3)).collect();
             let start: Vec<Quat> = (0..n).map(|k| q(2 * k + 1)).collect();
             for fresh in [false, true] {
-                let mut out: Vec<Quat> = if fresh {
+                let before: Vec<Quat> = if fresh {
                     start.clone()
                 } else {
                     (0..n).map(|k| q(5 * k)).collect()
                 };
-                let want: Vec<Quat> = out
+                let want: Vec<Quat> = before
                     .iter()
                     .zip(&part)
                     .zip(&start)
                     .map(|((f, p), s)| (*p * s.inverse()) * *f)
                     .collect();
+                // A fresh change reads nothing of `out`.
+                let mut out = if fresh {
+                    vec![Quat::from_xyzw(9.0, 9.0, 9.0, 9.0); 3]
+                } else {
+                    before
+                };
                 add_change(&mut out, &part, &start, fresh);
                 assert_eq!(bits(&out), bits(&want), "{n} joints");
             }
