@@ -161,6 +161,10 @@ const LAX_FINGERS: [f32; 11] = [
 
 impl Profile {
     /// Fraction of the way at normalised time `u` (0..=1).
+    ///
+    /// Inlined for the plain tables (most keys' profiles), the rest apart: a call at every key
+    /// made the caller save and restore its registers around it.
+    #[inline]
     pub fn at(self, u: f32) -> f32 {
         let u = if u.is_finite() {
             u.clamp(0.0, 1.0)
@@ -169,19 +173,29 @@ impl Profile {
         };
         let table = match self {
             Profile::Linear => return u,
-            Profile::Smooth => return u * u * (3.0 - 2.0 * u),
-            Profile::Halt => return (u / HALT_SPAN).min(1.0).powf(HALT_POWER),
+            Profile::Targetted => &TARGETTED,
+            Profile::Lax => &LAX,
+            Profile::TargettedFingers => &TARGETTED_FINGERS,
+            Profile::LaxFingers => &LAX_FINGERS,
+            _ => return self.shaped(u),
+        };
+        tabled(table, u)
+    }
+
+    /// [`Profile::at`] of the profiles other than the plain tables (which it leaves to it), `u`
+    /// in 0..=1.
+    #[inline(never)]
+    fn shaped(self, u: f32) -> f32 {
+        match self {
+            Profile::Smooth => u * u * (3.0 - 2.0 * u),
+            Profile::Halt => (u / HALT_SPAN).min(1.0).powf(HALT_POWER),
             Profile::Bounce => {
                 if u < HALT_SPAN {
                     return (u / HALT_SPAN).powf(HALT_POWER);
                 }
                 let back = (std::f32::consts::PI * (u - HALT_SPAN) / (1.0 - HALT_SPAN)).sin();
-                return 1.0 - BOUNCE * back.max(0.0);
+                1.0 - BOUNCE * back.max(0.0)
             }
-            Profile::Targetted => &TARGETTED,
-            Profile::Lax => &LAX,
-            Profile::TargettedFingers => &TARGETTED_FINGERS,
-            Profile::LaxFingers => &LAX_FINGERS,
             Profile::Capped { table, slope } => {
                 // The highest curve under the table that rises no faster than `slope` (the
                 // table's lowest point less `slope` × time so far, plus `slope` × time), and
@@ -202,10 +216,14 @@ impl Profile {
                     1.0
                 };
                 let reach = tabled(table, arrive.max(u)) - slope * (arrive - u).max(0.0);
-                return (slope * u + behind).max(reach).clamp(0.0, 1.0);
+                (slope * u + behind).max(reach).clamp(0.0, 1.0)
             }
-        };
-        tabled(table, u)
+            Profile::Linear
+            | Profile::Targetted
+            | Profile::Lax
+            | Profile::TargettedFingers
+            | Profile::LaxFingers => self.at(u),
+        }
     }
 
     /// How the handshape changes in a move of this profile: well ahead of the wrist in a
