@@ -355,11 +355,16 @@ struct Reached {
 impl Reached {
     /// The arm with the hand in world rotation `hand_rot`.
     fn turn_hand(&self, hand_rot: Quat) -> ArmPose {
+        self.with_wrist((self.lower_inv * hand_rot).normalize())
+    }
+
+    /// The arm with the wrist's local rotation `wrist`.
+    fn with_wrist(&self, wrist: Quat) -> ArmPose {
         ArmPose {
             clavicle: self.clavicle,
             upper: self.upper,
             lower: self.lower,
-            wrist: (self.lower_inv * hand_rot).normalize(),
+            wrist,
         }
     }
 }
@@ -412,7 +417,9 @@ fn signed_as_from_mat3(q: Quat) -> (Quat, bool) {
 #[derive(Debug, Clone, Copy)]
 pub struct Held {
     arm: Prepared,
-    last: Option<(Vec3, Reached, Quat, ArmPose)>,
+    /// The last target, its arm, the hand's rotation and the wrist's local rotation for it
+    /// (the rest of the pose is the arm's: not stored twice at every solve).
+    last: Option<(Vec3, Reached, Quat, Quat)>,
 }
 
 impl Held {
@@ -424,16 +431,16 @@ impl Held {
     /// the hand turned when only the hand's rotation changes.
     pub fn solve(&mut self, wrist_target: Vec3, hand_rot: Quat) -> ArmPose {
         let reached = match self.last {
-            Some((w, reached, r, pose)) if w == wrist_target => {
+            Some((w, reached, r, wrist)) if w == wrist_target => {
                 if r == hand_rot {
-                    return pose;
+                    return reached.with_wrist(wrist);
                 }
                 reached
             }
             _ => self.arm.reach(wrist_target),
         };
         let pose = reached.turn_hand(hand_rot);
-        self.last = Some((wrist_target, reached, hand_rot, pose));
+        self.last = Some((wrist_target, reached, hand_rot, pose.wrist));
         pose
     }
 }
