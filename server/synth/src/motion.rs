@@ -847,14 +847,16 @@ impl Stroke {
                     // Mostly the length the last key left: nothing to do but overwrite.
                     let joints = self.from.fingers.len().min(self.to.fingers.len());
                     out.fingers.resize(joints, Quat::IDENTITY);
-                    let mut whole = out.fingers.chunks_exact_mut(4);
-                    for (f, l) in (&mut whole).zip(lanes) {
+                    // Whole fours and lanes zipped as slices (one count for both), the rest
+                    // after them.
+                    let (whole, rest) = out.fingers.split_at_mut(joints - joints % 4);
+                    let (fours, last) = lanes.split_at(lanes.len().min(whole.len() / 4));
+                    for (f, l) in whole.chunks_exact_mut(4).zip(fours) {
                         for (f, q) in f.iter_mut().zip(l.at(s)) {
                             *f = Quat::from_vec4(q);
                         }
                     }
-                    let rest = whole.into_remainder();
-                    if let Some(l) = lanes.get(joints / 4).filter(|_| !rest.is_empty()) {
+                    if let Some(l) = last.first().filter(|_| !rest.is_empty()) {
                         for (f, q) in rest.iter_mut().zip(l.at(s)) {
                             *f = Quat::from_vec4(q);
                         }
