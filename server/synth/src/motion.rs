@@ -136,9 +136,30 @@ pub struct Stroke {
     lead: bool,
     /// What the fingers do, known once rather than compared joint by joint at every key.
     fingers: FingerChange,
-    /// The hand's neutral orientation and tie lean when it turns as Animgen's does
-    /// ([`Item::turn_from`]); without them the hand turns the short way.
-    turn_ref: Option<(Quat, Vec3)>,
+    /// How the hand turns when it turns as Animgen's does ([`Item::turn_from`]); without it
+    /// the hand turns the short way.
+    turn_ref: Option<TurnRef>,
+}
+
+/// A stroke's neutral orientation and tie lean ([`seen_negated`]), and which of its ends are seen
+/// negated from there: known when the reference or an end is set, not worked out at every key.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct TurnRef {
+    neutral: Quat,
+    lean: Vec3,
+    flip_from: bool,
+    flip_to: bool,
+}
+
+impl TurnRef {
+    fn new(neutral: Quat, lean: Vec3, from: Quat, to: Quat) -> Self {
+        Self {
+            neutral,
+            lean,
+            flip_from: seen_negated(from, neutral, lean),
+            flip_to: seen_negated(to, neutral, lean),
+        }
+    }
 }
 
 /// How a stroke's fingers go from `from` to `to`.
@@ -271,12 +292,14 @@ impl Item {
     /// Makes every stroke of the item turn the hand as Animgen does, seen from `neutral` (the
     /// hand's orientation with the fingers out and the thumb up): each end orientation is the
     /// rotation from `neutral` of at most half a turn, and the hand turns from one to the other
-    /// without choosing the short way; `lean` settles the ties ([`seen_from`]). Measured on the
+    /// without choosing the short way; `lean` settles the ties ([`seen_negated`]). Measured on the
     /// corpus's approaches from rest: of the 241 that turn the hand by 100° or more, this gives
     /// the way of every one (`deaf`'s 172° and `hill`'s 154° the long way); and within signs
     /// (`any`, `us`, `almirah`, `cobbler` turn the long way).
     pub fn turn_from(&mut self, neutral: Quat, lean: Vec3) {
-        self.for_each_stroke_mut(&mut |s| s.turn_ref = Some((neutral, lean)));
+        self.for_each_stroke_mut(&mut |s| {
+            s.turn_ref = Some(TurnRef::new(neutral, lean, s.from.rot, s.to.rot));
+        });
     }
 
     /// Whether some stroke of the item takes the wrist somewhere else.
@@ -785,6 +808,9 @@ impl Stroke {
     /// Makes the stroke end in `to` instead.
     pub fn set_to(&mut self, to: HandPose) {
         self.fingers = FingerChange::between(&self.from.fingers, &to.fingers);
+        if let Some(r) = &mut self.turn_ref {
+            r.flip_to = seen_negated(to.rot, r.neutral, r.lean);
+        }
         self.to = to;
     }
 
@@ -819,9 +845,10 @@ impl Stroke {
             self.from.rot.normalize()
         } else {
             match self.turn_ref {
-                Some((neutral, lean)) => {
-                    let a = seen_from(self.from.rot, neutral, lean);
-                    let b = seen_from(self.to.rot, neutral, lean);
+                Some(r) => {
+                    let seen = |q: Quat, flip: bool| if flip { -q } else { q };
+                    let a = seen(self.from.rot, r.flip_from);
+                    let b = seen(self.to.rot, r.flip_to);
                     blend_as_seen(a, b, s)
                 }
                 None => nlerp(self.from.rot, self.to.rot, s),
@@ -941,18 +968,18 @@ fn blend_as_seen(a: Quat, b: Quat, s: f32) -> Quat {
     }
 }
 
-/// `q` or `-q`, whichever is the rotation from `neutral` of at most half a turn. An orientation
-/// within [`HALF_TURN_TIE`] of half a turn (every one with the fingers pointing in) is taken
-/// about the axis that leans along `lean` (measured on the near ties of Animgen's frames:
-/// `hungry`, `clown`, `cover`, `everyday`, `past`, `cobbler`'s hands, `hill`, `english`).
-fn seen_from(q: Quat, neutral: Quat, lean: Vec3) -> Quat {
+/// Whether `-q` rather than `q` is the rotation from `neutral` of at most half a turn (how `q`
+/// is seen from `neutral`). An orientation within [`HALF_TURN_TIE`] of half a turn (every one
+/// with the fingers pointing in) is taken about the axis that leans along `lean` (measured on
+/// the near ties of Animgen's frames: `hungry`, `clown`, `cover`, `everyday`, `past`,
+/// `cobbler`'s hands, `hill`, `english`).
+fn seen_negated(q: Quat, neutral: Quat, lean: Vec3) -> bool {
     let d = q.dot(neutral);
-    let flip = if d.abs() < HALF_TURN_TIE {
+    if d.abs() < HALF_TURN_TIE {
         (q * neutral.conjugate()).xyz().dot(lean) < 0.0
     } else {
         d < 0.0
-    };
-    if flip { -q } else { q }
+    }
 }
 
 /// How close to half a turn from the neutral orientation (as the cosine of half the angle,
