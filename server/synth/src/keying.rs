@@ -9,7 +9,7 @@
 //! [`MAX_WRIST_SPEED`], that stretch of the timeline is played slower (a time warp), the
 //! rest of the clip keeps its timing, and sign spans move with the warp.
 
-use glam::{Quat, Vec3};
+use glam::{Quat, Vec3, Vec3A};
 use signcast_clip::{BoneTrack, Clip, Curve};
 
 use crate::Rig;
@@ -53,17 +53,6 @@ pub fn build_clip(rig: &Rig, tl: &Timeline, key_rate: f32) -> Clip {
         keyed = key(rig, tl, &driven, &warp, key_rate, Some((keyed, unchanged)));
     }
 
-    let mut slot: Vec<Slot> = vec![Slot::Bind; n];
-    for (k, &j) in driven.iter().enumerate() {
-        slot[j] = Slot::Dense(k);
-    }
-    for (h, arm) in sk.arms.iter().enumerate() {
-        for (p, &j) in arm.fingers.iter().enumerate() {
-            if let Some(s) = slot.get_mut(j) {
-                *s = Slot::Finger(h, p);
-            }
-        }
-    }
     let Keyed {
         times,
         keys,
@@ -71,24 +60,26 @@ pub fn build_clip(rig: &Rig, tl: &Timeline, key_rate: f32) -> Clip {
         ..
     } = keyed;
     let nt = times.len();
-    let bones = (0..n)
-        .map(|j| {
-            let rotation = match slot[j] {
-                Slot::Dense(k) => every_key(
-                    &times,
-                    keys.get(k * nt..(k + 1) * nt).unwrap_or(&[]),
-                    sk.bind[j],
-                ),
-                Slot::Finger(h, p) => fingers[h].curve(&times, p, sk.bind[j]),
-                Slot::Bind => Curve::constant(sk.bind[j]),
-            };
-            BoneTrack {
-                bone: sk.names[j].clone(),
-                rest_translation: sk.offsets[j],
-                rotation,
-            }
+    // Every bone at its bind rotation, then the keyed ones' curves in their place (a finger
+    // curve last, where a joint is both).
+    let mut bones: Vec<BoneTrack> = (0..n)
+        .map(|j| BoneTrack {
+            bone: sk.names[j].clone(),
+            rest_translation: sk.offsets[j],
+            rotation: Curve::constant(sk.bind[j]),
         })
         .collect();
+    for (k, &j) in driven.iter().enumerate() {
+        let row = keys.get(k * nt..(k + 1) * nt).unwrap_or(&[]);
+        bones[j].rotation = every_key(&times, row, sk.bind[j]);
+    }
+    for (arm, fingers) in sk.arms.iter().zip(&fingers) {
+        for (p, &j) in arm.fingers.iter().enumerate() {
+            if let Some(b) = bones.get_mut(j) {
+                b.rotation = fingers.curve(&times, p, sk.bind[j]);
+            }
+        }
+    }
     let signs = tl
         .spans
         .iter()
@@ -116,17 +107,6 @@ pub(crate) fn clamp_rate(rate: f32) -> f32 {
     }
 }
 
-/// Where a bone's keys are.
-#[derive(Debug, Clone, Copy)]
-enum Slot {
-    /// Not driven: the bind rotation throughout.
-    Bind,
-    /// Row `k` of the dense keys.
-    Dense(usize),
-    /// Finger `p` of hand `h`.
-    Finger(usize, usize),
-}
-
 /// The keys of one pass: clip times, the timeline times they show, the driven arm joints'
 /// local rotations and both wrists' positions at each, and each hand's finger keys.
 struct Keyed {
@@ -134,7 +114,8 @@ struct Keyed {
     source: Vec<f32>,
     /// Bone-major, `times.len()` keys per driven bone.
     keys: Vec<Quat>,
-    wrists: Vec<[Vec3; 2]>,
+    /// In SIMD vectors, for [`Warp::slow_down`]'s quick test.
+    wrists: Vec<[Vec3A; 2]>,
     fingers: [FingerKeys; 2],
 }
 
@@ -195,7 +176,9 @@ impl FingerKeys {
         self.starts.push(i);
     }
 
-    /// The curve of finger `p`: what [`every_key`] makes of its key at every time.
+    /// The curve of finger `p`: what [`every_key`] makes of its key at every time. Not
+    /// inlined: inside `synthesize_with` its loop kept the curve's state on the stack.
+    #[inline(never)]
     fn curve(&self, times: &[f32], p: usize, fallback: Quat) -> Curve<Quat> {
         let nt = times.len();
         if p >= self.per || self.starts.is_empty() || nt == 0 {
@@ -207,28 +190,57 @@ impl FingerKeys {
         }
         let first = self.values[p];
         // A run of equal keys is keyed at its first and last time, as every_key keys it.
-        let runs = 2 * self.starts.len();
-        let (mut kt, mut kv) = (Vec::with_capacity(runs), Vec::with_capacity(runs));
+        let mut keys = KeyWriter::with_room(2 * self.starts.len());
         let (mut from, mut run) = (0, first);
         for (&start, block) in self.starts.iter().zip(blocks).skip(1) {
             let q = block[p];
             if q != run {
-                kt.push(times[from]);
-                kv.push(run);
+                keys.push(times[from], run);
                 if start - 1 > from {
-                    kt.push(times[start - 1]);
-                    kv.push(run);
+                    keys.push(times[start - 1], run);
                 }
                 (from, run) = (start, q);
             }
         }
-        kt.push(times[from]);
-        kv.push(run);
+        keys.push(times[from], run);
         if nt - 1 > from {
-            kt.push(times[nt - 1]);
-            kv.push(run);
+            keys.push(times[nt - 1], run);
         }
-        Curve::new(kt, kv).unwrap_or_else(|_| Curve::constant(first))
+        keys.curve(first)
+    }
+}
+
+/// Key times and values written into room made for them beforehand: `Vec::push` may grow
+/// the vector, and that call kept both vectors' lengths in memory through the key loops.
+struct KeyWriter {
+    times: Vec<f32>,
+    values: Vec<Quat>,
+    len: usize,
+}
+
+impl KeyWriter {
+    fn with_room(keys: usize) -> Self {
+        Self {
+            times: vec![0.0; keys],
+            values: vec![Quat::IDENTITY; keys],
+            len: 0,
+        }
+    }
+
+    /// The next key (none past the room made).
+    fn push(&mut self, t: f32, q: Quat) {
+        let i = self.len;
+        if let (Some(kt), Some(kv)) = (self.times.get_mut(i), self.values.get_mut(i)) {
+            (*kt, *kv) = (t, q);
+            self.len += 1;
+        }
+    }
+
+    /// The curve through the keys written (constant at `first` if they do not make one).
+    fn curve(mut self, first: Quat) -> Curve<Quat> {
+        self.times.truncate(self.len);
+        self.values.truncate(self.len);
+        Curve::new(self.times, self.values).unwrap_or_else(|_| Curve::constant(first))
     }
 }
 
@@ -282,7 +294,7 @@ fn key(
     let mut cursors = [KeyCursor::default(); 2];
     let mut arms = [Hand::Dominant, Hand::Nondominant].map(|h| crate::ik::Held::new(*rig.arm(h)));
     for (i, &t) in source.iter().enumerate().skip(reused) {
-        let mut at = [Vec3::ZERO; 2];
+        let mut at = [Vec3A::ZERO; 2];
         // Each hand's state by reference (indexing the arrays by hand made the loop pick
         // between both hands' fields at every access).
         let hands = poses
@@ -300,7 +312,7 @@ fn key(
             if change == KeyChange::HandAndFingers {
                 fingers.push(i, &pose.fingers);
             }
-            at[h] = pose.wrist;
+            at[h] = pose.wrist.into();
         }
         for (row, &j) in keys.chunks_exact_mut(nt).zip(driven) {
             row[i] = local[j];
@@ -384,13 +396,21 @@ impl Warp {
     /// returns the first cell changed, if any.
     fn slow_down(&mut self, keyed: &Keyed, limit: f32) -> Option<usize> {
         let mut changed: Option<usize> = None;
-        for k in 1..keyed.times.len() {
-            let dt = keyed.times[k] - keyed.times[k - 1];
+        let steps = keyed.times.windows(2).zip(keyed.wrists.windows(2));
+        for (k, (t, w)) in steps.enumerate().map(|(k, s)| (k + 1, s)) {
+            let dt = t[1] - t[0];
             if dt <= 1e-6 {
                 continue;
             }
-            let (a, b) = (keyed.wrists[k - 1], keyed.wrists[k]);
-            let step = (b[0] - a[0]).length().max((b[1] - a[1]).length());
+            let (a, b) = (w[0], w[1]);
+            // Most steps are well under the limit: squared lengths show it without two square
+            // roots and a division (the 0.9 margin covers their rounding).
+            let slow2 = (0.9 * limit * dt).powi(2);
+            if (b[0] - a[0]).length_squared() < slow2 && (b[1] - a[1]).length_squared() < slow2 {
+                continue;
+            }
+            let length = |a: Vec3A, b: Vec3A| (Vec3::from(b) - Vec3::from(a)).length();
+            let step = length(a[0], b[0]).max(length(a[1], b[1]));
             let speed = step / dt;
             if !speed.is_finite() || speed <= limit {
                 continue;
@@ -426,7 +446,9 @@ fn still_curve(vals: impl IntoIterator<Item = Quat>, fallback: Quat) -> Option<C
 /// A curve through every key but the inside of held runs, constant when nothing moves. Keys
 /// are made at the clip's frame rate, so sampling at that rate reads them back exactly.
 /// Dropping the keys that neighbours interpolate ([`compress`]) tested every key of every
-/// moving bone to drop 62 % of them on the corpus, and cost more than it saved.
+/// moving bone to drop 62 % of them on the corpus, and cost more than it saved. Not inlined,
+/// like [`FingerKeys::curve`].
+#[inline(never)]
 fn every_key(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Quat> {
     if let Some(still) = still_curve(vals.iter().copied(), fallback) {
         return still;
@@ -439,21 +461,17 @@ fn every_key(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Quat> {
     let (Some((&t0, inner)), Some(&q_end)) = (times.split_first(), vals.last()) else {
         return Curve::constant(first);
     };
-    let mut kt = Vec::with_capacity(n);
-    let mut kv = Vec::with_capacity(n);
-    kt.push(t0);
-    kv.push(first);
+    let mut keys = KeyWriter::with_room(n);
+    keys.push(t0, first);
     for (w, &t) in vals.windows(3).zip(inner) {
         if w[1] != w[0] || w[1] != w[2] {
-            kt.push(t);
-            kv.push(w[1]);
+            keys.push(t, w[1]);
         }
     }
     if let Some(&t_end) = inner.last() {
-        kt.push(t_end);
-        kv.push(q_end);
+        keys.push(t_end, q_end);
     }
-    Curve::new(kt, kv).unwrap_or_else(|_| Curve::constant(first))
+    keys.curve(first)
 }
 
 /// A curve through the keys, constant when nothing moves, with keys dropped where their
