@@ -62,11 +62,12 @@ pub fn build_clip(rig: &Rig, tl: &Timeline, key_rate: f32) -> Clip {
     let nt = times.len();
     // Every bone at its bind rotation, then the keyed ones' curves in their place (a finger
     // curve last, where a joint is both).
-    let mut bones: Vec<BoneTrack> = (0..n)
-        .map(|j| BoneTrack {
-            bone: sk.names[j].clone(),
-            rest_translation: sk.offsets[j],
-            rotation: Curve::constant(sk.bind[j]),
+    let bound = sk.names.iter().zip(&sk.offsets).zip(&sk.bind);
+    let mut bones: Vec<BoneTrack> = bound
+        .map(|((name, &offset), &bind)| BoneTrack {
+            bone: name.clone(),
+            rest_translation: offset,
+            rotation: Curve::constant(bind),
         })
         .collect();
     for (k, &j) in driven.iter().enumerate() {
@@ -190,12 +191,16 @@ impl FingerKeys {
         }
         let first = self.values[p];
         // A run of equal keys is keyed at its first and last time, as every_key keys it.
-        let mut keys = KeyWriter::with_room(2 * self.starts.len());
+        // Blocks by index (zipping the starts with the blocks compiled to a slower loop).
+        let count = self.starts.len().min(self.values.len() / self.per);
+        let (starts, finger) = (&self.starts[..count], &self.values[p..]);
+        let mut keys = KeyWriter::with_room(2 * count);
         let (mut from, mut run) = (0, first);
-        for (&start, block) in self.starts.iter().zip(blocks).skip(1) {
-            let q = block[p];
+        for b in 1..count {
+            let q = finger[b * self.per];
             if q != run {
                 keys.push(times[from], run);
+                let start = starts[b];
                 if start - 1 > from {
                     keys.push(times[start - 1], run);
                 }
