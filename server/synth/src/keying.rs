@@ -75,11 +75,7 @@ pub fn build_clip(rig: &Rig, tl: &Timeline, key_rate: f32) -> Clip {
         bones[j].rotation = every_key(&times, row, sk.bind[j]);
     }
     for (arm, fingers) in sk.arms.iter().zip(&fingers) {
-        for (p, &j) in arm.fingers.iter().enumerate() {
-            if let Some(b) = bones.get_mut(j) {
-                b.rotation = fingers.curve(&times, p, sk.bind[j]);
-            }
-        }
+        fingers.put_curves(&times, &arm.fingers, &sk.bind, &mut bones);
     }
     let signs = tl
         .spans
@@ -177,9 +173,19 @@ impl FingerKeys {
         self.starts.push(i);
     }
 
-    /// The curve of finger `p`: what [`every_key`] makes of its key at every time. Not
-    /// inlined: inside `synthesize_with` its loop kept the curve's state on the stack.
+    /// Each finger's [`curve`](Self::curve) in its bone's place, the fingers' joints
+    /// `joints` (their bind rotations the fallbacks). Not inlined: inside `synthesize_with`
+    /// the curves' loops kept their state on the stack; and one call a hand, not a finger.
     #[inline(never)]
+    fn put_curves(&self, times: &[f32], joints: &[usize], bind: &[Quat], bones: &mut [BoneTrack]) {
+        for (p, &j) in joints.iter().enumerate() {
+            if let Some(b) = bones.get_mut(j) {
+                b.rotation = self.curve(times, p, bind[j]);
+            }
+        }
+    }
+
+    /// The curve of finger `p`: what [`every_key`] makes of its key at every time.
     fn curve(&self, times: &[f32], p: usize, fallback: Quat) -> Curve<Quat> {
         let nt = times.len();
         if p >= self.per || self.starts.is_empty() || nt == 0 {
@@ -452,7 +458,7 @@ fn still_curve(vals: impl IntoIterator<Item = Quat>, fallback: Quat) -> Option<C
 /// are made at the clip's frame rate, so sampling at that rate reads them back exactly.
 /// Dropping the keys that neighbours interpolate ([`compress`]) tested every key of every
 /// moving bone to drop 62 % of them on the corpus, and cost more than it saved. Not inlined,
-/// like [`FingerKeys::curve`].
+/// like [`FingerKeys::put_curves`].
 #[inline(never)]
 fn every_key(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Quat> {
     if let Some(still) = still_curve(vals.iter().copied(), fallback) {
