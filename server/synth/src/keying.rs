@@ -229,7 +229,9 @@ struct KeyWriter {
     len: usize,
 }
 
+// Both ends inlined into the curve makers: LLVM kept them as calls, one pair a moving curve.
 impl KeyWriter {
+    #[inline(always)]
     fn with_room(keys: usize) -> Self {
         Self {
             times: vec![0.0; keys],
@@ -248,6 +250,7 @@ impl KeyWriter {
     }
 
     /// The curve through the keys written (constant at `first` if they do not make one).
+    #[inline(always)]
     fn curve(mut self, first: Quat) -> Curve<Quat> {
         self.times.truncate(self.len);
         self.values.truncate(self.len);
