@@ -97,10 +97,15 @@ impl<T: Interpolate> Curve<T> {
                 values: values.len(),
             });
         }
-        for (i, w) in times.windows(2).enumerate() {
-            if w[0].partial_cmp(&w[1]) != Some(std::cmp::Ordering::Less) {
-                return Err(ClipError::KeyOrder { index: i + 1 });
-            }
+        // Every pair compared, with no stop at the first out of order (curves are made of
+        // keys in order, and the loop then runs without a branch a key), the wrong one looked
+        // for only then.
+        let pairs = || times.iter().zip(&times[1..]);
+        if !pairs().fold(true, |ok, (a, b)| ok & (a < b)) {
+            let i = pairs().position(|(a, b)| a.partial_cmp(b) != Some(std::cmp::Ordering::Less));
+            return Err(ClipError::KeyOrder {
+                index: i.map_or(0, |i| i + 1),
+            });
         }
         // Strictly increasing times can only be infinite at the ends (a NaN or an infinity
         // inside breaks the order): the first non-finite key is the first or the last.
