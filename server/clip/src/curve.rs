@@ -156,6 +156,13 @@ impl<T: Interpolate> Curve<T> {
         self.between(next, t)
     }
 
+    /// A [`Playhead`] at `t` and the value there: for sampling forward at times that do not
+    /// decrease, each step a comparison while the curve holds, a key read back where a time
+    /// lands on one.
+    pub fn playhead(&self, t: f32) -> (Playhead<'_, T>, T) {
+        Playhead::new(self, t, 0)
+    }
+
     /// The value at time `t`, starting the key search at `cursor` and leaving it there for the
     /// next call. Sampling forward in time this is O(1) per call.
     #[inline]
@@ -205,7 +212,7 @@ impl<T: Interpolate> Curve<T> {
 /// key moving ones at the frame rate, so stepping a frame forward mostly costs a comparison
 /// or reads a key back.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Playhead<'a, T> {
+pub struct Playhead<'a, T> {
     /// The curve's keys, as many times as values (at most `u32::MAX`).
     times: &'a [f32],
     values: &'a [T],
@@ -244,7 +251,7 @@ impl<'a, T: Interpolate> Playhead<'a, T> {
     /// The value at `t` (not before the previous time), or `None` when it is the previous
     /// call's: `t` still inside the same held segment.
     #[inline]
-    pub(crate) fn step(&mut self, t: f32) -> Option<T> {
+    pub fn step(&mut self, t: f32) -> Option<T> {
         if t < self.until {
             if self.held {
                 return None;

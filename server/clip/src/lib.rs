@@ -29,8 +29,7 @@ mod curve;
 
 use std::sync::Arc;
 
-use curve::Playhead;
-pub use curve::{Curve, Interpolate};
+pub use curve::{Curve, Interpolate, Playhead};
 use glam::{Quat, Vec3};
 
 /// Errors in building a clip from keys.

@@ -3,7 +3,7 @@
 
 use glam::{Quat, Vec3};
 use signcast_avatar::nonmanuals::PSEUDOMORPH_RIGS;
-use signcast_clip::{Clip, Curve, Interpolate};
+use signcast_clip::{Clip, Curve, Playhead};
 
 use super::Sums;
 use super::envelope::Envelope;
@@ -355,7 +355,8 @@ fn joint_keys(
     // Runs of keys over which no amount changes: the parts' rotations are made once per
     // run, and for a still bone the result too.
     let mut next = vec![0_usize; parts.len()];
-    let mut cursor = 0;
+    // The bone's own keys' playhead and its last value.
+    let mut own: Option<(Playhead<'_, Quat>, Quat)> = None;
     let mut i = 0;
     // The running products of the parts' rotations in order: after a change only those
     // from the first changed part on are made again (the same products, the same order).
@@ -385,40 +386,33 @@ fn joint_keys(
         match still {
             Some(was) => vals.resize(end, turn(was, d)),
             None => {
-                // The bone's own keys walked along the times (sorted: the walk only goes
-                // forward), each rotation what `old.sample_from` gives there read off the
-                // segment at hand (through the library's call it cost twice as much); the
-                // result is made once over a segment that holds, or before the first key or
-                // after the last.
-                let (ot, ov) = (old.times(), old.values());
-                let m = ot.len().min(ov.len());
-                let mut held: Option<(usize, Quat)> = None;
+                // The bone's own rotation at each time, from a playhead walking its keys
+                // along the times (sorted: the walk only goes forward); the result is made
+                // once while the rotation holds (a held segment, before the first key or after
+                // the last), and again for each run, whose `d` is new.
+                let mut made: Option<Quat> = None;
                 vals.resize(end, Quat::IDENTITY);
                 for (v, &tj) in vals[i..end].iter_mut().zip(&t[i..end]) {
-                    while cursor < m && ot[cursor] <= tj {
-                        cursor += 1;
-                    }
-                    let edge = cursor == 0 || cursor >= m;
-                    let a = ov[cursor.clamp(1, m) - 1];
-                    let b = ov[cursor.min(m - 1)];
-                    *v = if edge || a == b {
-                        match held {
-                            Some((c, r)) if c == cursor => r,
-                            _ => {
-                                let r = turn(a, d);
-                                held = Some((cursor, r));
-                                r
+                    let (moved, was) = match &mut own {
+                        Some((head, was)) => match head.step(tj) {
+                            Some(q) => {
+                                *was = q;
+                                (true, q)
                             }
+                            None => (false, *was),
+                        },
+                        None => {
+                            let (head, q) = old.playhead(tj);
+                            own = Some((head, q));
+                            (true, q)
                         }
-                    } else {
-                        let t0 = ot[cursor - 1];
-                        let was = if tj == t0 {
-                            a
-                        } else {
-                            Quat::interpolate(a, b, ((tj - t0) / (ot[cursor] - t0)).clamp(0.0, 1.0))
-                        };
-                        turn(was, d)
                     };
+                    let r = match made {
+                        Some(r) if !moved => r,
+                        _ => turn(was, d),
+                    };
+                    made = Some(r);
+                    *v = r;
                 }
             }
         }
