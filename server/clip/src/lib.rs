@@ -27,10 +27,10 @@
 pub mod cas;
 mod curve;
 
-use std::sync::Arc;
-
 pub use curve::{Curve, Interpolate, Playhead};
 use glam::{Quat, Vec3};
+/// Track names: a bone's four-character code or a morph's name, held inline (up to 23 bytes).
+pub use smol_str::SmolStr;
 
 /// Errors in building a clip from keys.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -48,8 +48,10 @@ pub enum ClipError {
 /// The rotation of one bone over time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BoneTrack {
-    /// The bone's four-character name (shared: every clip of an avatar names the same bones).
-    pub bone: Arc<str>,
+    /// The bone's four-character name. Inline, not an `Arc<str>`: every clip names every bone,
+    /// and a shared name's reference count is an atomic increment and decrement for each track
+    /// of each clip (about 5 ns each here: 1.56 M of them in the synth bench's part b).
+    pub bone: SmolStr,
     /// The constant offset of the bone from its parent, metres (CAS `trans`).
     pub rest_translation: Vec3,
     /// The full local rotation of the bone (not relative to rest).
@@ -59,8 +61,8 @@ pub struct BoneTrack {
 /// The weight of one morph target over time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MorphTrack {
-    /// The morph's name as the avatar gives it (shared, like [`BoneTrack::bone`]).
-    pub morph: Arc<str>,
+    /// The morph's name as the avatar gives it (inline, like [`BoneTrack::bone`]).
+    pub morph: SmolStr,
     pub weight: Curve<f32>,
 }
 

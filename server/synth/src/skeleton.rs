@@ -70,8 +70,8 @@ pub struct Arm {
 /// Skeleton, sites and arms, in metres.
 #[derive(Debug, Clone)]
 pub struct Skeleton {
-    /// Shared with every clip's bone tracks (a clone is a reference count).
-    pub names: Vec<std::sync::Arc<str>>,
+    /// Copied into every clip's bone tracks (inline names: a clone copies 24 bytes).
+    pub names: Vec<signcast_clip::SmolStr>,
     pub parents: Vec<Option<usize>>,
     /// Constant local offsets (metres, CAS `trans`).
     pub offsets: Vec<Vec3>,
@@ -102,7 +102,7 @@ impl Skeleton {
     /// Builds the synthesis skeleton from an avatar's `asd.xml`.
     pub fn from_asd(asd: &Asd) -> Result<Skeleton, SynthError> {
         let s = asd.scale;
-        let names: Vec<std::sync::Arc<str>> =
+        let names: Vec<signcast_clip::SmolStr> =
             asd.joints.iter().map(|j| j.name.as_str().into()).collect();
         let parents: Vec<Option<usize>> = asd.joints.iter().map(|j| j.parent).collect();
         let offsets: Vec<Vec3> = asd.joints.iter().map(|j| j.position * s).collect();

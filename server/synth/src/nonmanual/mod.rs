@@ -113,7 +113,7 @@ pub struct NonmanualReport {
 pub struct NonmanualRig {
     pub defs: Nonmanuals,
     pub settings: NmSettings,
-    cas_ids: Vec<std::sync::Arc<str>>,
+    cas_ids: Vec<signcast_clip::SmolStr>,
     mesh_warning: Option<String>,
 }
 
@@ -468,7 +468,11 @@ fn cas_prefix(name: &str) -> &str {
 }
 
 /// One weight track per CAS morph channel: the sum of every envelope of that channel.
-fn morph_tracks(ids: &[std::sync::Arc<str>], envs: &[Envelope], times: &[f32]) -> Vec<MorphTrack> {
+fn morph_tracks(
+    ids: &[signcast_clip::SmolStr],
+    envs: &[Envelope],
+    times: &[f32],
+) -> Vec<MorphTrack> {
     // Each envelope's channel found once; the stable sort keeps a channel's envelopes in
     // their order, the order of the sum.
     let mut keyed: Vec<(usize, &Envelope)> = Vec::with_capacity(envs.len());
@@ -976,7 +980,7 @@ pub(crate) mod tests {
         assert_eq!(cas_prefix("toolongname"), "tool");
         assert_eq!(cas_prefix("ab"), "ab");
         assert_eq!(cas_prefix("äöüßx"), "äöüß");
-        let ids: Vec<std::sync::Arc<str>> = vec!["tool".into(), "ab".into(), "none".into()];
+        let ids: Vec<signcast_clip::SmolStr> = vec!["tool".into(), "ab".into(), "none".into()];
         let envs = vec![
             env("toolongname", 1.0, 0.1, 0.1, 0.1, 0.1),
             env("abc", 1.0, 0.1, 0.1, 0.1, 0.1),
@@ -1005,7 +1009,7 @@ pub(crate) mod tests {
             env("ab", 0.5, 0.4, 0.1, 0.2, 0.37),
         ];
         let refs: Vec<&Envelope> = envs.iter().collect();
-        let ids: Vec<std::sync::Arc<str>> = vec!["ab".into()];
+        let ids: Vec<signcast_clip::SmolStr> = vec!["ab".into()];
         for fps in [25.0_f32, 30.0, 60.0] {
             let times = key_times(1.5, fps, &envs);
             let tracks = morph_tracks(&ids, &envs, &times);
