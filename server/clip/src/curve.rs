@@ -225,6 +225,8 @@ pub struct Playhead<'a, T> {
     /// That key's time (+∞ after the last key). The segment's start is read from `times` when
     /// it interpolates, not kept: a step onto a key then writes one time less.
     until: f32,
+    /// The segment is known to hold (its keys are equal): set by the first step inside it, not
+    /// by the step onto its first key (most of those go on to the next key at once).
     held: bool,
     /// The index of the track it samples, for the caller (a clip has far fewer than 2^32).
     pub(crate) track: u32,
@@ -257,13 +259,13 @@ impl<'a, T: Interpolate> Playhead<'a, T> {
                 return None;
             }
             let i = self.next as usize - 1;
-            return Some(on_moving_segment(
-                self.times[i],
-                self.until,
-                self.values[i],
-                self.b,
-                t,
-            ));
+            let a = self.values[i];
+            if a == self.b {
+                // The step onto the key gave its value.
+                self.held = true;
+                return None;
+            }
+            return Some(on_moving_segment(self.times[i], self.until, a, self.b, t));
         }
         // Frames at the key rate land on the next key: one segment on, its first key read
         // back (what `enter` finds, without the search).
@@ -275,7 +277,7 @@ impl<'a, T: Interpolate> Playhead<'a, T> {
             self.next = next as u32;
             self.until = until;
             self.b = b;
-            self.held = a == b;
+            self.held = false;
             return Some(a);
         }
         Some(self.enter(t))
