@@ -268,9 +268,10 @@ impl<'a, T: Interpolate> Playhead<'a, T> {
             return Some(on_moving_segment(self.times[i], self.until, a, self.b, t));
         }
         // Frames at the key rate land on the next key: one segment on, its first key read
-        // back (what `enter` finds, without the search).
+        // back (what `enter` finds, without the search). `t` is not below `until` here, so
+        // `<=` tests for equality (one branch, `==` takes two for NaN).
         let next = self.next as usize + 1;
-        if t == self.until
+        if t <= self.until
             && let (Some(&until), Some(&b)) = (self.times.get(next), self.values.get(next))
         {
             let a = self.b;
