@@ -62,7 +62,8 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
         .as_flattened()
         .windows(2)
         .all(|w| w[0].total_cmp(&w[1]).is_le());
-    let mut hold_keys: Vec<(f32, Quat)> = Vec::with_capacity(2 * held.len());
+    // Each hold key with the count of the bone's keys up to the hold's end on the old timeline.
+    let mut hold_keys: Vec<(f32, Quat, usize)> = Vec::with_capacity(2 * held.len());
     let mut mapped: Vec<f32> = Vec::new();
     for b in &mut clip.bones {
         if b.rotation.is_constant() {
@@ -78,8 +79,8 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
         for (h, &[y0, y1]) in held.iter().zip(&hold_times) {
             cursor += partition_near_front(&times[cursor..], |&k| k <= h.old_end);
             let q = c.sample_from(h.old_end, &mut cursor);
-            hold_keys.push((y0, q));
-            hold_keys.push((y1, q));
+            hold_keys.push((y0, q, cursor));
+            hold_keys.push((y1, q, cursor));
         }
         // Stable, as the sort of all keys is: equal times keep the order they come in
         // (they come in order but where holds meet).
@@ -120,8 +121,14 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
             let n = moved.len() + hold_keys.len();
             (t, v) = (Vec::with_capacity(n), Vec::with_capacity(n));
             let mut from = 0;
-            for &(y, q) in &hold_keys {
-                let at = from + partition_near_front(&moved[from..], |x| x.total_cmp(&y).is_le());
+            for &(y, q, up_to_end) in &hold_keys {
+                // The moved keys up to a hold's keys are usually those up to its end before
+                // the move: checked there (two comparisons) before searching.
+                let at = if splits_at(moved, up_to_end, y) {
+                    up_to_end.max(from)
+                } else {
+                    from + partition_near_front(&moved[from..], |x| x.total_cmp(&y).is_le())
+                };
                 // No keys between a hold's two (usually): no call.
                 if at > from {
                     extend_apart(&mut t, &mut v, &moved[from..at], &values[from..at]);
@@ -138,7 +145,7 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
                 .iter()
                 .copied()
                 .zip(values.iter().copied())
-                .chain(hold_keys.iter().copied())
+                .chain(hold_keys.iter().map(|&(y, q, _)| (y, q)))
                 .collect();
             keys.sort_by(|a, b| a.0.total_cmp(&b.0));
             keys.dedup_by(|a, b| near(a.0, b.0));
@@ -198,6 +205,15 @@ fn partition_near_front<T>(xs: &[T], pred: impl Fn(&T) -> bool) -> usize {
     }
     let lo = hi / 2;
     lo + xs[lo..hi.min(xs.len())].partition_point(pred)
+}
+
+/// Whether `i` is where the sorted `xs` go past `y`: `xs.partition_point(|x|
+/// x.total_cmp(&y).is_le())`, the one index with the key before it at most `y` and the key
+/// at it (if any) after it.
+fn splits_at(xs: &[f32], i: usize, y: f32) -> bool {
+    i.checked_sub(1)
+        .is_none_or(|k| xs.get(k).is_some_and(|x| x.total_cmp(&y).is_le()))
+        && xs.get(i).is_none_or(|x| x.total_cmp(&y).is_gt())
 }
 
 /// Whether hold `h` comes before key time `t` (on the old timeline).
@@ -633,6 +649,10 @@ mod tests {
                 times.partition_point(|x| x.total_cmp(&y).is_le()),
                 "case {case}"
             );
+            let split = times.partition_point(|x| x.total_cmp(&y).is_le());
+            for i in 0..=n + 1 {
+                assert_eq!(splits_at(&times, i, y), i == split, "case {case}, {i}");
+            }
             let other: Vec<f32> = (0..case % 7).map(|k| k as f32 * t / 6.0).collect();
             let mut sorted: Vec<f32> = times.iter().chain(&other).copied().collect();
             sorted.sort_by(f32::total_cmp);
