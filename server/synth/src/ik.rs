@@ -105,6 +105,9 @@ pub struct Prepared {
     clavicle: Clavicle,
     upper_len: f32,
     fore_len: f32,
+    /// The upper arm's length squared, and less the forearm's squared (the triangle's sides).
+    upper_sq: f32,
+    sq_diff: f32,
     /// The clamp of the shoulder-to-wrist distance (NEAR and FAR of the reach, and never
     /// folded to the triangle's degenerate side).
     near: f32,
@@ -155,13 +158,16 @@ impl HingeTurn {
 #[derive(Debug, Clone, Copy)]
 struct Clavicle {
     root: Vec3,
-    /// Root to shoulder at rest, its length and direction angles.
+    /// Root to shoulder at rest, its direction, and its direction angles.
     arm: Vec3,
+    arm_dir: Vec3,
     elevation: f32,
     azimuth: f32,
     outward: f32,
-    /// World rotation at rest, its parent's inverse, and its local rotation at rest.
+    /// World rotation at rest and its inverse, its parent's inverse, and its local rotation
+    /// at rest.
     rest: Quat,
+    rest_inv: Quat,
     parent_inv: Quat,
     bind: Quat,
     /// Shoulder-to-wrist distances (metres) within which the shoulder is pulled away, and
@@ -184,10 +190,12 @@ impl Clavicle {
         Self {
             root,
             arm: to_shoulder,
+            arm_dir: to_shoulder.normalize(),
             elevation,
             azimuth,
             outward,
             rest: rest.rot[arm.clavicle],
+            rest_inv: rest.rot[arm.clavicle].conjugate(),
             parent_inv,
             bind: sk.bind[arm.clavicle],
             pull_within: reach.near_soft * reach.near_hard * full,
@@ -227,7 +235,7 @@ impl Clavicle {
             self.azimuth + k * side,
             self.outward,
         );
-        Some(Quat::from_rotation_arc(self.arm.normalize(), to))
+        Some(Quat::from_rotation_arc(self.arm_dir, to))
     }
 }
 
@@ -268,6 +276,8 @@ impl Prepared {
             clavicle: Clavicle::new(sk, rest, reach, hand, full),
             upper_len: a,
             fore_len: b,
+            upper_sq: a * a,
+            sq_diff: a * a - b * b,
             near: ((a - b).abs() + 1e-3).max(reach.near_hard * full),
             far: straight.min(full),
             pole: elbow_pole(hand),
@@ -298,7 +308,7 @@ impl Prepared {
         // With the clavicle turned, the shoulder and so the target's direction and distance
         // from it move too.
         let (clavicle_inv, clavicle, d, dist) = match c.turn(d, dist, self.far) {
-            None => (c.rest.conjugate(), c.bind, d, dist),
+            None => (c.rest_inv, c.bind, d, dist),
             Some(turn) => {
                 let world = turn * c.rest;
                 let local = (c.parent_inv * world).normalize();
@@ -315,8 +325,8 @@ impl Prepared {
         // Not `clamp`: it panics when near > far, which an avatar with a forearm almost
         // nothing long gives.
         let dist = dist.max(self.near).min(self.far);
-        let x = (a * a - b * b + dist * dist) / (2.0 * dist);
-        let r = (a * a - x * x).max(0.0).sqrt();
+        let x = (self.sq_diff + dist * dist) / (2.0 * dist);
+        let r = (self.upper_sq - x * x).max(0.0).sqrt();
         let p = pole_side(u, self.pole);
         let n = p.cross(u);
         let frame = Quat::from_rotation_axes(u, n, u.cross(n));
