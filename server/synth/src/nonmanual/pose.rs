@@ -52,6 +52,11 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
         .filter(|(_, p)| p[0].to_bits() != p[1].to_bits())
         .map(|(h, p)| (h, p[0]))
         .collect();
+    // Which of the held ones each step's hold is (all but an empty first one).
+    let step_held: Vec<Option<usize>> = steps
+        .iter()
+        .map(|&(h, _)| held.iter().position(|&x| std::ptr::eq(x, h)))
+        .collect();
     // Each hold's two keys, at the same times on every bone: whether they come in order is
     // known once.
     let hold_times: Vec<[f32; 2]> = held
@@ -62,7 +67,9 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
         .as_flattened()
         .windows(2)
         .all(|w| w[0].total_cmp(&w[1]).is_le());
-    // Each hold key with the count of the bone's keys up to the hold's end on the old timeline.
+    // The count of a bone's keys up to each held hold's end (on the old timeline), and each
+    // hold key with that of its hold.
+    let mut ends: Vec<usize> = Vec::with_capacity(held.len());
     let mut hold_keys: Vec<(f32, Quat, usize)> = Vec::with_capacity(2 * held.len());
     let mut mapped: Vec<f32> = Vec::new();
     for b in &mut clip.bones {
@@ -72,6 +79,7 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
         let c = &b.rotation;
         let (times, values) = (c.times(), c.values());
         hold_keys.clear();
+        ends.clear();
         // Holds come in time order: the cursor widens its way forward to each hold's key
         // (a few holds in many keys: walking there key by key cost more), then samples there
         // (and searches afresh where a hold goes back).
@@ -79,6 +87,7 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
         for (h, &[y0, y1]) in held.iter().zip(&hold_times) {
             cursor += partition_near_front(&times[cursor..], |&k| k <= h.old_end);
             let q = c.sample_from(h.old_end, &mut cursor);
+            ends.push(cursor);
             hold_keys.push((y0, q, cursor));
             hold_keys.push((y1, q, cursor));
         }
@@ -102,8 +111,13 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
                 // The keys a hold comes before are those after a point in time: the keys
                 // between consecutive such points move by the same running sum.
                 let mut start = 0;
-                for &(h, p) in &steps {
-                    let end = start + partition_near_front(&times[start..], |&t| !before(h, t));
+                for (&(h, p), held_at) in steps.iter().zip(&step_held) {
+                    let after = |t: &f32| !before(h, *t);
+                    // Usually where the keys up to the hold's end end: checked there first.
+                    let end = match held_at.map(|k| ends[k]) {
+                        Some(e) if splits_at(times, e, after) => e.max(start),
+                        _ => start + partition_near_front(&times[start..], after),
+                    };
                     mapped.extend(times[start..end].iter().map(|&t| t + p));
                     start = end;
                 }
@@ -124,7 +138,7 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
             for &(y, q, up_to_end) in &hold_keys {
                 // The moved keys up to a hold's keys are usually those up to its end before
                 // the move: checked there (two comparisons) before searching.
-                let at = if splits_at(moved, up_to_end, y) {
+                let at = if splits_at(moved, up_to_end, |x| x.total_cmp(&y).is_le()) {
                     up_to_end.max(from)
                 } else {
                     from + partition_near_front(&moved[from..], |x| x.total_cmp(&y).is_le())
@@ -207,13 +221,12 @@ fn partition_near_front<T>(xs: &[T], pred: impl Fn(&T) -> bool) -> usize {
     lo + xs[lo..hi.min(xs.len())].partition_point(pred)
 }
 
-/// Whether `i` is where the sorted `xs` go past `y`: `xs.partition_point(|x|
-/// x.total_cmp(&y).is_le())`, the one index with the key before it at most `y` and the key
-/// at it (if any) after it.
-fn splits_at(xs: &[f32], i: usize, y: f32) -> bool {
+/// Whether `i` is `xs.partition_point(pred)` (`xs` partitioned by `pred`): the one index
+/// with `pred` true of the item before it and not of the item at it (if any).
+fn splits_at<T>(xs: &[T], i: usize, pred: impl Fn(&T) -> bool) -> bool {
     i.checked_sub(1)
-        .is_none_or(|k| xs.get(k).is_some_and(|x| x.total_cmp(&y).is_le()))
-        && xs.get(i).is_none_or(|x| x.total_cmp(&y).is_gt())
+        .is_none_or(|k| xs.get(k).is_some_and(&pred))
+        && !xs.get(i).is_some_and(&pred)
 }
 
 /// Whether hold `h` comes before key time `t` (on the old timeline).
@@ -651,7 +664,8 @@ mod tests {
             );
             let split = times.partition_point(|x| x.total_cmp(&y).is_le());
             for i in 0..=n + 1 {
-                assert_eq!(splits_at(&times, i, y), i == split, "case {case}, {i}");
+                let le = |x: &f32| x.total_cmp(&y).is_le();
+                assert_eq!(splits_at(&times, i, le), i == split, "case {case}, {i}");
             }
             let other: Vec<f32> = (0..case % 7).map(|k| k as f32 * t / 6.0).collect();
             let mut sorted: Vec<f32> = times.iter().chain(&other).copied().collect();
