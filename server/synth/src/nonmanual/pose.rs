@@ -85,7 +85,12 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
         // (and searches afresh where a hold goes back).
         let mut cursor = 0;
         for (h, &[y0, y1]) in held.iter().zip(&hold_times) {
-            cursor += partition_near_front(&times[cursor..], |&k| k <= h.old_end);
+            // A hold after the bone's last key (at the last sign's end, often): all of them.
+            cursor = if times.last().is_some_and(|&k| k <= h.old_end) {
+                times.len()
+            } else {
+                cursor + partition_near_front(&times[cursor..], |&k| k <= h.old_end)
+            };
             let q = c.sample_from(h.old_end, &mut cursor);
             ends.push(cursor);
             hold_keys.push((y0, q, cursor));
