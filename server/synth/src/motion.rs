@@ -2204,23 +2204,24 @@ impl Planner<'_> {
         // A site at `off` in a joint's frame (r, t) projects to t · d + off · (r⁻¹ d), d the
         // direction in the wrist frame: one rotation per joint, a dot product per site.
         let dir_wrist = rot.inverse() * dir;
-        self.sk
-            .hand_sites(self.hand)
-            .iter()
-            .map(|(k, offsets)| {
-                let (r, t) = k
-                    .and_then(|k| frames.get(k).copied())
-                    .unwrap_or((Quat::IDENTITY, Vec3::ZERO));
-                let d = r.inverse() * dir_wrist;
-                let base = t.dot(dir_wrist);
-                // One `maxss` per site, where `f32::max` would add a NaN test to each (a NaN
-                // is passed over either way).
-                offsets
-                    .iter()
-                    .map(|&off| base + off.dot(d))
-                    .fold(f32::MIN, |far, v| if v > far { v } else { far })
-            })
-            .fold(0.0_f32, f32::max)
+        let far =
+            self.sk
+                .hand_sites(self.hand)
+                .iter()
+                .fold(Vec4::splat(f32::MIN), |far, (k, lanes)| {
+                    let (r, t) = k
+                        .and_then(|k| frames.get(k).copied())
+                        .unwrap_or((Quat::IDENTITY, Vec3::ZERO));
+                    let d = r.inverse() * dir_wrist;
+                    let base = Vec4::splat(t.dot(dir_wrist));
+                    let (dx, dy, dz) = (Vec4::splat(d.x), Vec4::splat(d.y), Vec4::splat(d.z));
+                    // Four sites at once, each lane the site's `t · d + off · d` as a `Vec3` dot
+                    // product sums it; a lane keeps its farthest (`maxps`: a NaN is passed over).
+                    lanes.iter().fold(far, |far, l| {
+                        (base + (l.x * dx + l.y * dy + l.z * dz)).max(far)
+                    })
+                });
+        far.max_element().max(0.0)
     }
 
     /// The wrist's x that stands this hand on its own side of `middle` (the dominant hand to

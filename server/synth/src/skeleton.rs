@@ -3,7 +3,7 @@
 
 use std::collections::HashMap;
 
-use glam::{Quat, Vec3};
+use glam::{Quat, Vec3, Vec4};
 use signcast_avatar::asd::Asd;
 
 use crate::SynthError;
@@ -81,9 +81,42 @@ pub struct Skeleton {
     /// Each hand's sites (`H-R…` / `H-L…`, by [`Hand::index`]) grouped by owner: its place in
     /// the arm's `fingers` (`None` for the wrist) and the offsets of its sites, in that order
     /// and then name order: planning measures the hand's reach over them many times per sign.
-    hand_sites: [Vec<(Option<usize>, Vec<Vec3>)>; 2],
+    hand_sites: [Vec<(Option<usize>, Vec<SiteLanes>)>; 2],
     index: NameMap<usize>,
     pub arms: [Arm; 2],
+}
+
+/// The offsets of four sites in their joint's frame, one site in each lane of the x, y and z
+/// vectors (a group's last site fills the lanes past its end): the hand's reach tests four
+/// sites at once.
+#[derive(Debug, Clone, Copy)]
+pub struct SiteLanes {
+    pub x: Vec4,
+    pub y: Vec4,
+    pub z: Vec4,
+}
+
+impl SiteLanes {
+    /// `offsets` four at a time (none for no offsets).
+    fn of(offsets: &[Vec3]) -> Vec<SiteLanes> {
+        offsets
+            .chunks(4)
+            .map(|four| {
+                let at = |k: usize| four[k.min(four.len() - 1)];
+                let lane = |c: fn(Vec3) -> f32| Vec4::from_array([0, 1, 2, 3].map(|k| c(at(k))));
+                SiteLanes {
+                    x: lane(|v| v.x),
+                    y: lane(|v| v.y),
+                    z: lane(|v| v.z),
+                }
+            })
+            .collect()
+    }
+
+    /// The site in `lane` (0 to 3).
+    pub fn site(&self, lane: usize) -> Vec3 {
+        Vec3::new(self.x[lane], self.y[lane], self.z[lane])
+    }
 }
 
 /// Joint and site names by name: a few bytes of the avatar's own files, looked up many times
@@ -151,7 +184,10 @@ impl Skeleton {
             sites.sort_by_key(|&(k, _)| k);
             sk.hand_sites[hand.index()] = sites
                 .chunk_by(|a, b| a.0 == b.0)
-                .map(|group| (group[0].0, group.iter().map(|&(_, off)| off).collect()))
+                .map(|group| {
+                    let offsets: Vec<Vec3> = group.iter().map(|&(_, off)| off).collect();
+                    (group[0].0, SiteLanes::of(&offsets))
+                })
                 .collect();
         }
         Ok(sk)
@@ -248,8 +284,8 @@ impl Skeleton {
 
     /// The sites of `hand` (names starting `H-` and its letter) grouped by owner: its place in
     /// [`Arm::fingers`] and [`Skeleton::finger_frames`] (`None` for the wrist), and the sites'
-    /// offsets (in joint order, then name order).
-    pub fn hand_sites(&self, hand: Hand) -> &[(Option<usize>, Vec<Vec3>)] {
+    /// offsets four at a time (in joint order, then name order).
+    pub fn hand_sites(&self, hand: Hand) -> &[(Option<usize>, Vec<SiteLanes>)] {
         &self.hand_sites[hand.index()]
     }
 
@@ -399,7 +435,7 @@ mod tests {
             for (k, offsets) in sites {
                 let j = k.map_or(arm.wrist, |k| arm.fingers[k]);
                 let (r, t) = k.map_or((Quat::IDENTITY, Vec3::ZERO), |k| frames[k]);
-                for &off in offsets {
+                for off in offsets.iter().flat_map(|l| (0..4).map(|k| l.site(k))) {
                     let walked = sk.point_in_frame(&local, arm.wrist, j, off).unwrap();
                     let shared = t + r * off;
                     assert!((walked - shared).length() < 1e-6, "{walked} vs {shared}");
