@@ -5,7 +5,7 @@
 
 use std::f32::consts::{PI, TAU};
 
-use glam::{Mat4, Quat, Vec3, Vec4};
+use glam::{Mat4, Quat, Vec3, Vec3A, Vec4};
 use signcast_sigml::document::{
     BodyLocation, CircularMotion, DirectedMotion, Direction8, EllipseDirection, HandConfig,
     HandLocation, Location, Manner, Motion, MotionKind, Repetition, Side, SimpleLocation, Size,
@@ -2203,7 +2203,7 @@ impl Planner<'_> {
         let frames = self.sk.finger_frames(self.hand, fingers);
         // A site at `off` in a joint's frame (r, t) projects to t · d + off · (r⁻¹ d), d the
         // direction in the wrist frame: one rotation per joint, a dot product per site.
-        let dir_wrist = rot.inverse() * dir;
+        let dir_wrist = rot.inverse() * Vec3A::from(dir);
         let far =
             self.sk
                 .hand_sites(self.hand)
@@ -2211,7 +2211,7 @@ impl Planner<'_> {
                 .fold(Vec4::splat(f32::MIN), |far, (k, lanes)| {
                     let (r, t) = k
                         .and_then(|k| frames.get(k).copied())
-                        .unwrap_or((Quat::IDENTITY, Vec3::ZERO));
+                        .unwrap_or((Quat::IDENTITY, Vec3A::ZERO));
                     let d = r.inverse() * dir_wrist;
                     let base = Vec4::splat(t.dot(dir_wrist));
                     let (dx, dy, dz) = (Vec4::splat(d.x), Vec4::splat(d.y), Vec4::splat(d.z));

@@ -3,7 +3,7 @@
 
 use std::collections::HashMap;
 
-use glam::{Quat, Vec3, Vec4};
+use glam::{Quat, Vec3, Vec3A, Vec4};
 use signcast_avatar::asd::Asd;
 
 use crate::SynthError;
@@ -63,6 +63,9 @@ pub struct Arm {
     /// For each of `fingers`, the place in `fingers` of its parent (`None`: the wrist); a
     /// parent comes before its children, as in asd.xml.
     finger_parents: Vec<Option<usize>>,
+    /// For each of `fingers`, its constant local offset (the skeleton's, kept here in the
+    /// vector layout that rotations take).
+    finger_offsets: Vec<Vec3A>,
     /// For each joint of the skeleton, its place in `fingers` (`None`: not a finger joint).
     finger_place: Vec<Option<usize>>,
 }
@@ -243,6 +246,10 @@ impl Skeleton {
             .iter()
             .map(|&j| finger_place[self.parents[j]?])
             .collect();
+        let finger_offsets = fingers
+            .iter()
+            .map(|&j| Vec3A::from(self.offsets[j]))
+            .collect();
         Ok(Arm {
             clavicle,
             upper,
@@ -255,6 +262,7 @@ impl Skeleton {
             palm_local,
             fingers,
             finger_parents,
+            finger_offsets,
             finger_place,
         })
     }
@@ -295,15 +303,18 @@ impl Skeleton {
     /// has about a hundred sites on a score of joints: walking each site's chain on its own
     /// cost seven times as much; a memo by joint filled on demand, read through a copy of the
     /// bind pose, cost 600 instructions more per call).
-    pub fn finger_frames(&self, hand: Hand, fingers: &[Quat]) -> Vec<(Quat, Vec3)> {
+    /// The origins are in the vector layout (`Vec3A`: the same sums, without packing each
+    /// rotated offset back into three floats and loading it again).
+    pub fn finger_frames(&self, hand: Hand, fingers: &[Quat]) -> Vec<(Quat, Vec3A)> {
         let arm = &self.arms[hand.index()];
-        let mut frames: Vec<(Quat, Vec3)> = Vec::with_capacity(arm.fingers.len());
-        for (k, (&j, &parent)) in arm.fingers.iter().zip(&arm.finger_parents).enumerate() {
-            let q = fingers.get(k).copied().unwrap_or(self.bind[j]);
+        let mut frames: Vec<(Quat, Vec3A)> = Vec::with_capacity(arm.fingers.len());
+        let joints = arm.fingers.iter().zip(&arm.finger_parents);
+        for (k, ((&j, &parent), &off)) in joints.zip(&arm.finger_offsets).enumerate() {
+            let q = fingers.get(k).copied().unwrap_or_else(|| self.bind[j]);
             let (rp, tp) = parent
                 .and_then(|p| frames.get(p).copied())
-                .unwrap_or((Quat::IDENTITY, Vec3::ZERO));
-            frames.push((rp * q, tp + rp * self.offsets[j]));
+                .unwrap_or((Quat::IDENTITY, Vec3A::ZERO));
+            frames.push((rp * q, tp + rp * off));
         }
         frames
     }
@@ -407,6 +418,7 @@ fn placeholder_arm() -> Arm {
         palm_local: Vec3::NEG_Y,
         fingers: Vec::new(),
         finger_parents: Vec::new(),
+        finger_offsets: Vec::new(),
         finger_place: Vec::new(),
     }
 }
@@ -434,10 +446,10 @@ mod tests {
             let frames = sk.finger_frames(hand, &bent);
             for (k, offsets) in sites {
                 let j = k.map_or(arm.wrist, |k| arm.fingers[k]);
-                let (r, t) = k.map_or((Quat::IDENTITY, Vec3::ZERO), |k| frames[k]);
+                let (r, t) = k.map_or((Quat::IDENTITY, Vec3A::ZERO), |k| frames[k]);
                 for off in offsets.iter().flat_map(|l| (0..4).map(|k| l.site(k))) {
                     let walked = sk.point_in_frame(&local, arm.wrist, j, off).unwrap();
-                    let shared = t + r * off;
+                    let shared = Vec3::from(t) + r * off;
                     assert!((walked - shared).length() < 1e-6, "{walked} vs {shared}");
                 }
             }
