@@ -508,6 +508,28 @@ fn lane_product_conjugate(l: [Vec4; 4], r: [Vec4; 4]) -> [Vec4; 4] {
     ]
 }
 
+/// For each joint, `(f · e⁻¹) · s` normalised: the change from `e` to `f` applied to `s` (a
+/// target's fix of the fingers). Four joints at a time in lanes, as [`add_change`] and
+/// [`BlendLanes::at`] do glam's products and `normalize` in their order, so the same bits.
+fn fix_fingers(f: &[Quat], e: &[Quat], s: &[Quat]) -> Vec<Quat> {
+    let n = f.len().min(e.len()).min(s.len());
+    let whole = n - n % 4;
+    let lanes = |q: &[Quat]| transposed([0, 1, 2, 3].map(|k| Vec4::from(q[k])));
+    let mut out = Vec::with_capacity(n);
+    for ((f, e), s) in f[..whole]
+        .chunks_exact(4)
+        .zip(e.chunks_exact(4))
+        .zip(s.chunks_exact(4))
+    {
+        let [x, y, z, w] = lane_product(lane_product_conjugate(lanes(f), lanes(e)), lanes(s));
+        let len = ((x * x + z * z) + (y * y + w * w)).sqrt();
+        out.extend(transposed([x / len, y / len, z / len, w / len]).map(Quat::from_vec4));
+    }
+    let rest = f[whole..n].iter().zip(&e[whole..n]).zip(&s[whole..n]);
+    out.extend(rest.map(|((f, e), s)| (*f * e.inverse() * *s).normalize()));
+    out
+}
+
 /// The handshape of `shaping` and the wrist and orientation of `moving`, joined in parallel
 /// from `start`; `None` when either holds anything but straight strokes.
 fn shaped_apart(shaping: &[Item], moving: &[Item], start: &HandPose) -> Option<Item> {
@@ -1740,12 +1762,7 @@ impl Planner<'_> {
                 let fix = HandPose {
                     wrist: start.wrist + (target_wrist - inner_end.wrist),
                     rot: rot * inner_end.rot.inverse() * start.rot,
-                    fingers: fingers
-                        .iter()
-                        .zip(&inner_end.fingers)
-                        .zip(&start.fingers)
-                        .map(|((f, e), s)| (*f * e.inverse() * *s).normalize())
-                        .collect(),
+                    fingers: fix_fingers(&fingers, &inner_end.fingers, &start.fingers),
                 };
                 let fix_dist = (fix.wrist - start.wrist).length();
                 let fix_stroke = Item::Stroke(Stroke::new(
@@ -2597,6 +2614,25 @@ mod tests {
                 add_change(&mut out, &part, &start, fresh);
                 assert_eq!(bits(&out), bits(&want), "{n} joints");
             }
+        }
+    }
+
+    /// A target's fingers fixed four joints at a time are bit for bit the two products and
+    /// the normalisation per joint, for every count of joints and hands of unequal lengths.
+    #[test]
+    fn fixed_fingers_in_lanes_are_the_products_bit_for_bit() {
+        let q = some_rotation;
+        for n in 0..11 {
+            let f: Vec<Quat> = (0..n).map(|k| q(k + 3)).collect();
+            let e: Vec<Quat> = (0..n + 1).map(|k| q(2 * k + 1)).collect();
+            let s: Vec<Quat> = (0..n + 2).map(|k| q(5 * k)).collect();
+            let want: Vec<Quat> = f
+                .iter()
+                .zip(&e)
+                .zip(&s)
+                .map(|((f, e), s)| (*f * e.inverse() * *s).normalize())
+                .collect();
+            assert_eq!(bits(&fix_fingers(&f, &e, &s)), bits(&want), "{n} joints");
         }
     }
 
