@@ -2221,23 +2221,36 @@ impl Planner<'_> {
         // A site at `off` in a joint's frame (r, t) projects to t · d + off · (r⁻¹ d), d the
         // direction in the wrist frame: one rotation per joint, a dot product per site.
         let dir_wrist = rot.inverse() * Vec3A::from(dir);
-        let far =
-            self.sk
-                .hand_sites(self.hand)
-                .iter()
-                .fold(Vec4::splat(f32::MIN), |far, (k, lanes)| {
-                    let (r, t) = k
-                        .and_then(|k| frames.get(k).copied())
-                        .unwrap_or((Quat::IDENTITY, Vec3A::ZERO));
-                    let d = r.inverse() * dir_wrist;
-                    let base = Vec4::splat(t.dot(dir_wrist));
-                    let (dx, dy, dz) = (Vec4::splat(d.x), Vec4::splat(d.y), Vec4::splat(d.z));
-                    // Four sites at once, each lane the site's `t · d + off · d` as a `Vec3` dot
-                    // product sums it; a lane keeps its farthest (`maxps`: a NaN is passed over).
-                    lanes.iter().fold(far, |far, l| {
-                        (base + (l.x * dx + l.y * dy + l.z * dz)).max(far)
-                    })
+        let [vx, vy, vz] = dir_wrist.to_array().map(Vec4::splat);
+        let frame = |k: Option<usize>| {
+            k.and_then(|k| frames.get(k).copied())
+                .unwrap_or((Quat::IDENTITY, Vec3A::ZERO))
+        };
+        let mut far = Vec4::splat(f32::MIN);
+        for four in self.sk.hand_sites(self.hand).chunks(4) {
+            // Four groups' frames in lanes (a short last chunk repeats its last group), each
+            // lane's r⁻¹ d made as glam's `Quat * Vec3A` makes it, with b = −(x, y, z):
+            // d (w² − b·b) + b (2 d·b) + (b × d) 2w, its dot products summed (x + y) + z.
+            let fr = [0, 1, 2, 3].map(|g| frame(four[g.min(four.len() - 1)].0));
+            let [qx, qy, qz, w] = transposed(fr.map(|(r, _)| Vec4::from(r)));
+            let [tx, ty, tz, _] = transposed(fr.map(|(_, t)| t.extend(0.0)));
+            let (bx, by, bz) = (-qx, -qy, -qz);
+            let square = w * w - ((bx * bx + by * by) + bz * bz);
+            let along = ((vx * bx + vy * by) + vz * bz) * 2.0;
+            let w2 = w * 2.0;
+            let dx = (vx * square + bx * along) + (by * vz - vy * bz) * w2;
+            let dy = (vy * square + by * along) + (bz * vx - vz * bx) * w2;
+            let dz = (vz * square + bz * along) + (bx * vy - vx * by) * w2;
+            let base = (tx * vx + ty * vy) + tz * vz;
+            let lane = |g: usize| [dx[g], dy[g], dz[g], base[g]].map(Vec4::splat);
+            for ((_, lanes), [dx, dy, dz, base]) in four.iter().zip([0, 1, 2, 3].map(lane)) {
+                // Four sites at once, each lane the site's `t · d + off · d` as a `Vec3` dot
+                // product sums it; a lane keeps its farthest (`maxps`: a NaN is passed over).
+                far = lanes.iter().fold(far, |far, l| {
+                    (base + (l.x * dx + l.y * dy + l.z * dz)).max(far)
                 });
+            }
+        }
         far.max_element().max(0.0)
     }
 
