@@ -1824,13 +1824,15 @@ impl Planner<'_> {
             crate::timing::STEP_FPS,
             crate::timing::MAX_STEP,
         );
-        let s = match to {
+        out.push(Item::Stroke(match to {
             Some(to) => Stroke::new(t0, t1, st.pose.clone(), to, path, profile),
             None => Stroke::staying(t0, t1, st.pose.clone(), path, profile),
-        };
+        }));
+        // Evaluated where it is kept (evaluated first, it was copied twice on its way there).
         // The fingers of a stroke that keeps them are the state's already.
-        s.eval_in(t1, &mut st.pose, !s.keeps_fingers());
-        out.push(Item::Stroke(s));
+        if let Some(Item::Stroke(s)) = out.last() {
+            s.eval_in(t1, &mut st.pose, !s.keeps_fingers());
+        }
         true
     }
 
