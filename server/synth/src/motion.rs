@@ -515,18 +515,26 @@ fn fix_fingers(f: &[Quat], e: &[Quat], s: &[Quat]) -> Vec<Quat> {
     let n = f.len().min(e.len()).min(s.len());
     let whole = n - n % 4;
     let lanes = |q: &[Quat]| transposed([0, 1, 2, 3].map(|k| Vec4::from(q[k])));
-    let mut out = Vec::with_capacity(n);
-    for ((f, e), s) in f[..whole]
-        .chunks_exact(4)
+    // Written over a copy of `f` (no room to check and no length to keep at each four).
+    let mut out = f[..n].to_vec();
+    let (four, rest) = out.split_at_mut(whole);
+    for ((o, e), s) in four
+        .chunks_exact_mut(4)
         .zip(e.chunks_exact(4))
         .zip(s.chunks_exact(4))
     {
-        let [x, y, z, w] = lane_product(lane_product_conjugate(lanes(f), lanes(e)), lanes(s));
+        let [x, y, z, w] = lane_product(lane_product_conjugate(lanes(o), lanes(e)), lanes(s));
         let len = ((x * x + z * z) + (y * y + w * w)).sqrt();
-        out.extend(transposed([x / len, y / len, z / len, w / len]).map(Quat::from_vec4));
+        for (q, c) in o
+            .iter_mut()
+            .zip(transposed([x / len, y / len, z / len, w / len]))
+        {
+            *q = Quat::from_vec4(c);
+        }
     }
-    let rest = f[whole..n].iter().zip(&e[whole..n]).zip(&s[whole..n]);
-    out.extend(rest.map(|((f, e), s)| (*f * e.inverse() * *s).normalize()));
+    for ((o, e), s) in rest.iter_mut().zip(&e[whole..n]).zip(&s[whole..n]) {
+        *o = (*o * e.inverse() * *s).normalize();
+    }
     out
 }
 
