@@ -115,11 +115,6 @@ impl SiteLanes {
             })
             .collect()
     }
-
-    /// The site in `lane` (0 to 3).
-    pub fn site(&self, lane: usize) -> Vec3 {
-        Vec3::new(self.x[lane], self.y[lane], self.z[lane])
-    }
 }
 
 /// Joint and site names by name: a few bytes of the avatar's own files, looked up many times
@@ -447,7 +442,8 @@ mod tests {
             for (k, offsets) in sites {
                 let j = k.map_or(arm.wrist, |k| arm.fingers[k]);
                 let (r, t) = k.map_or((Quat::IDENTITY, Vec3A::ZERO), |k| frames[k]);
-                for off in offsets.iter().flat_map(|l| (0..4).map(|k| l.site(k))) {
+                let lane = |l: &SiteLanes, k: usize| Vec3::new(l.x[k], l.y[k], l.z[k]);
+                for off in offsets.iter().flat_map(|l| (0..4).map(move |k| lane(l, k))) {
                     let walked = sk.point_in_frame(&local, arm.wrist, j, off).unwrap();
                     let shared = Vec3::from(t) + r * off;
                     assert!((walked - shared).length() < 1e-6, "{walked} vs {shared}");
