@@ -238,6 +238,9 @@ pub enum Item {
         /// For each part, whether it always leaves the fingers as `start` has them (known
         /// once, not compared joint by joint at every key).
         keeps_fingers: Vec<bool>,
+        /// `start`'s whole fours of finger joints as [`add_change`] takes them (laid out once,
+        /// not at every key).
+        start_lanes: Vec<[Vec4; 4]>,
     },
     /// Contiguous items played over `t0..t1`, backwards or not (the other hand of an
     /// out-of-phase sign, sigml.md §3.1 `outofphase`).
@@ -263,12 +266,14 @@ impl Item {
             .iter()
             .map(|part| keeps_fingers(part, &start.fingers))
             .collect();
+        let start_lanes = start.fingers.chunks_exact(4).map(lanes).collect();
         Item::Par {
             t0,
             t1,
             start,
             parts,
             keeps_fingers,
+            start_lanes,
         }
     }
 
@@ -405,6 +410,7 @@ impl Item {
                 start,
                 parts,
                 keeps_fingers,
+                start_lanes,
                 ..
             } => {
                 // The fingers are the start's once no part changes them; the first that does
@@ -421,7 +427,13 @@ impl Item {
                     out.wrist += p.wrist - start.wrist;
                     out.rot = (p.rot * inv) * out.rot;
                     if changes_fingers && p.fingers != start.fingers {
-                        add_change(&mut out.fingers, &p.fingers, &start.fingers, fresh);
+                        add_change(
+                            &mut out.fingers,
+                            &p.fingers,
+                            &start.fingers,
+                            start_lanes,
+                            fresh,
+                        );
                         fresh = false;
                     }
                 }
@@ -436,16 +448,23 @@ impl Item {
     }
 }
 
-/// `f = (p · s⁻¹) · f` for each joint's `f` in `out`, `p` in `part`, `s` in `start`: a parallel
-/// part's change of the fingers added on. Four joints at a time, one in each lane of the
-/// components' vectors: the operations of glam's two products in their order, so the same
+/// `f = (p · s⁻¹) · f` for each joint's `f` in `out`, `p` in `part`, `s` in `start`'s fingers: a
+/// parallel part's change of the fingers added on. Four joints at a time, one in each lane of
+/// the components' vectors: the operations of glam's two products in their order, so the same
 /// bits, without the shuffles each product makes of its quaternions (measured: a third of the
 /// instructions, the products having been most of what evaluating a parallel group costs).
+/// `start_lanes` are `start`'s fours so laid out ([`lanes`]).
 ///
 /// `fresh`: no part has added a change yet, so that `out` is to be `start` with this change and
-/// is not read: the lanes of `f` are those of `start`, not gathered again, and `start` need
-/// not be copied into it first.
-fn add_change(out: &mut Vec<Quat>, part: &[Quat], start: &[Quat], fresh: bool) {
+/// is not read: the lanes of `f` are those of `start`, and `start` need not be copied into it
+/// first.
+fn add_change(
+    out: &mut Vec<Quat>,
+    part: &[Quat],
+    start: &[Quat],
+    start_lanes: &[[Vec4; 4]],
+    fresh: bool,
+) {
     if fresh {
         // Mostly the length the last key left.
         out.resize(start.len(), Quat::IDENTITY);
@@ -455,13 +474,11 @@ fn add_change(out: &mut Vec<Quat>, part: &[Quat], start: &[Quat], fresh: bool) {
     let n = out.len().min(part.len()).min(start.len());
     let whole = n - n % 4;
     let (out, rest) = out[..n].split_at_mut(whole);
-    let lanes = |q: &[Quat]| transposed([0, 1, 2, 3].map(|k| Vec4::from(q[k])));
-    for ((f, p), s) in out
+    for ((f, p), &s) in out
         .chunks_exact_mut(4)
         .zip(part.chunks_exact(4))
-        .zip(start.chunks_exact(4))
+        .zip(start_lanes)
     {
-        let s = lanes(s);
         let change = lane_product_conjugate(lanes(p), s);
         let now = if fresh { s } else { lanes(f) };
         for (q, c) in f.iter_mut().zip(transposed(lane_product(change, now))) {
@@ -472,6 +489,11 @@ fn add_change(out: &mut Vec<Quat>, part: &[Quat], start: &[Quat], fresh: bool) {
         let now = if fresh { *s } else { *f };
         *f = (*p * s.inverse()) * now;
     }
+}
+
+/// Four joints' rotations (the first four of `q`), one in each lane of the components' vectors.
+fn lanes(q: &[Quat]) -> [Vec4; 4] {
+    transposed([0, 1, 2, 3].map(|k| Vec4::from(q[k])))
 }
 
 /// The four vectors' components as four vectors, the x's, the y's, the z's and the w's (and
@@ -2634,7 +2656,8 @@ mod tests {
                 } else {
                     before
                 };
-                add_change(&mut out, &part, &start, fresh);
+                let start_lanes: Vec<_> = start.chunks_exact(4).map(lanes).collect();
+                add_change(&mut out, &part, &start, &start_lanes, fresh);
                 assert_eq!(bits(&out), bits(&want), "{n} joints");
             }
         }
