@@ -302,7 +302,14 @@ fn key(
             fingers = old.fingers.map(|f| f.truncated(reused));
         }
     }
-    let mut local = sk.bind.clone();
+    // The driven bones' rotations at the key, in their rows' order, and the rows of each
+    // arm's joints (`driven.len()` for none; a bone driven twice takes its last row, the one
+    // build_clip keeps): each key's rotations are then copied row by row, not looked up again.
+    let mut now: Vec<Quat> = driven.iter().map(|&j| sk.bind[j]).collect();
+    let rows = sk.arms.each_ref().map(|a| {
+        [a.clavicle, a.upper, a.lower, a.wrist]
+            .map(|j| driven.iter().rposition(|&d| d == j).unwrap_or(driven.len()))
+    });
     let mut poses = [rig.wait[0].clone(), rig.wait[1].clone()];
     let mut pool = Vec::new();
     let mut cursors = [KeyCursor::default(); 2];
@@ -315,21 +322,28 @@ fn key(
             .iter_mut()
             .zip(&mut cursors)
             .zip(&mut arms)
-            .zip(&mut fingers);
-        for (h, (((pose, cursor), arm), fingers)) in hands.enumerate() {
+            .zip(&mut fingers)
+            .zip(&rows);
+        for (h, ((((pose, cursor), arm), fingers), rows)) in hands.enumerate() {
             let change =
                 motion::eval_items_keyed(&tl.hands[h], t, &rig.wait[h], pose, &mut pool, cursor);
-            // Where nothing changed, `local` and the finger keys hold this key already.
+            // Where nothing changed, `now` and the finger keys hold this key already.
             if change != KeyChange::None {
-                arm.solve(pose.wrist, pose.rot).set(&sk.arms[h], &mut local);
+                let p = arm.solve(pose.wrist, pose.rot);
+                // In `ArmPose::set`'s order.
+                for (&k, q) in rows.iter().zip([p.clavicle, p.upper, p.lower, p.wrist]) {
+                    if let Some(r) = now.get_mut(k) {
+                        *r = q;
+                    }
+                }
             }
             if change == KeyChange::HandAndFingers {
                 fingers.push(i, &pose.fingers);
             }
             at[h] = pose.wrist.into();
         }
-        for (row, &j) in keys.chunks_exact_mut(nt).zip(driven) {
-            row[i] = local[j];
+        for (row, &q) in keys.chunks_exact_mut(nt).zip(&now) {
+            row[i] = q;
         }
         wrists.push(at);
     }
