@@ -139,6 +139,9 @@ pub struct Stroke {
     /// How the hand turns when it turns as Animgen's does ([`Item::turn_from`]); without it
     /// the hand turns the short way.
     turn_ref: Option<TurnRef>,
+    /// The hand's rotation throughout where both ends have the same ([`Stroke::still_rot`]):
+    /// normalised once, not at every key.
+    still_rot: Option<Quat>,
 }
 
 /// A stroke's neutral orientation and tie lean ([`seen_negated`]), and which of its ends are seen
@@ -817,6 +820,7 @@ impl Stroke {
         profile: Profile,
     ) -> Self {
         let fingers = FingerChange::between(&from.fingers, &to.fingers);
+        let still_rot = Self::still_rot(&from, &to);
         Self {
             t0,
             t1,
@@ -827,7 +831,14 @@ impl Stroke {
             lead: false,
             fingers,
             turn_ref: None,
+            still_rot,
         }
+    }
+
+    /// A stroke's rotation from `from` to `to` where it does not turn. Not blended: a blend
+    /// of equal values differs from them by rounding, and a hold would tremble by that much.
+    fn still_rot(from: &HandPose, to: &HandPose) -> Option<Quat> {
+        (from.rot == to.rot).then(|| from.rot.normalize())
     }
 
     /// A stroke that starts and ends in `pose` (held, or moving on the spot along `path`): its
@@ -836,6 +847,7 @@ impl Stroke {
         Self {
             t0,
             t1,
+            still_rot: Self::still_rot(&pose, &pose),
             from: pose.clone(),
             to: pose,
             path,
@@ -863,6 +875,7 @@ impl Stroke {
         if let Some(r) = &mut self.turn_ref {
             r.flip_to = seen_negated(to.rot, r.neutral, r.lean);
         }
+        self.still_rot = Self::still_rot(&self.from, &to);
         self.to = to;
     }
 
@@ -893,8 +906,8 @@ impl Stroke {
         } else {
             self.from.wrist.lerp(self.to.wrist, s)
         };
-        let mut rot = if self.from.rot == self.to.rot {
-            self.from.rot.normalize()
+        let mut rot = if let Some(still) = self.still_rot {
+            still
         } else {
             match self.turn_ref {
                 Some(r) => {
