@@ -729,7 +729,7 @@ pub fn eval_items_keyed(
     let still = last
         .zip(cursor.known)
         .filter(|(_, k)| k.in_force(t))
-        .and_then(|((i, _), k)| Some((i, items.get(i)?, t.min(k.end), k)));
+        .and_then(|((i, _), k)| Some((i, items.get(i)?, no_later(t, k.end), k)));
     let (i, it, at, known) = match still {
         Some(found) => found,
         None => {
@@ -783,7 +783,13 @@ fn active_near(items: &[Item], t: f32, hint: Option<usize>) -> Option<(usize, &I
         _ => items.partition_point(started).saturating_sub(1),
     };
     let it = items.get(i)?;
-    Some((i, it, t.min(it.end())))
+    Some((i, it, no_later(t, it.end())))
+}
+
+/// `t.min(end)` for a time `t` that is a number (as evaluation's are), without `f32::min`'s
+/// test of `t` for NaN at every key: the same for every `end`, NaN included.
+fn no_later(t: f32, end: f32) -> f32 {
+    if end < t { end } else { t }
 }
 
 fn eval_items_in(
