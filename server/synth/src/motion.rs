@@ -477,15 +477,26 @@ fn add_change(
     let n = out.len().min(part.len()).min(start.len());
     let whole = n - n % 4;
     let (out, rest) = out[..n].split_at_mut(whole);
-    for ((f, p), &s) in out
+    let fours = out
         .chunks_exact_mut(4)
         .zip(part.chunks_exact(4))
-        .zip(start_lanes)
-    {
+        .zip(start_lanes);
+    let add = |f: &mut [Quat], p: &[Quat], s: [Vec4; 4], now: [Vec4; 4]| {
         let change = lane_product_conjugate(lanes(p), s);
-        let now = if fresh { s } else { lanes(f) };
         for (q, c) in f.iter_mut().zip(transposed(lane_product(change, now))) {
             *q = Quat::from_vec4(c);
+        }
+    };
+    // A loop for each case: a single one tested `fresh` at every four and kept registers for
+    // both cases' lanes.
+    if fresh {
+        for ((f, p), &s) in fours {
+            add(f, p, s, s);
+        }
+    } else {
+        for ((f, p), &s) in fours {
+            let now = lanes(f);
+            add(f, p, s, now);
         }
     }
     for ((f, p), s) in rest.iter_mut().zip(&part[whole..]).zip(&start[whole..]) {
