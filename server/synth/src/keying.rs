@@ -178,47 +178,59 @@ impl FingerKeys {
     /// the curves' loops kept their state on the stack; and one call a hand, not a finger.
     #[inline(never)]
     fn put_curves(&self, times: &[f32], joints: &[usize], bind: &[Quat], bones: &mut [BoneTrack]) {
+        let count = self.starts.len().min(self.values.len() / self.per.max(1));
+        // Where each later block starts, looked up once for all the hand's fingers.
+        let edges: Vec<Edge> = self.starts[..count]
+            .iter()
+            .skip(1)
+            .map(|&key| {
+                let t = &times[key - 1..=key];
+                Edge {
+                    key,
+                    before: t[0],
+                    at: t[1],
+                }
+            })
+            .collect();
         for (p, &j) in joints.iter().enumerate() {
             if let Some(b) = bones.get_mut(j) {
-                b.rotation = self.curve(times, p, bind[j]);
+                b.rotation = self.curve(times, p, bind[j], &edges);
             }
         }
     }
 
     /// The curve of finger `p`: what [`every_key`] makes of its key at every time.
-    fn curve(&self, times: &[f32], p: usize, fallback: Quat) -> Curve<Quat> {
-        let nt = times.len();
-        if p >= self.per || self.starts.is_empty() || nt == 0 {
+    fn curve(&self, times: &[f32], p: usize, fallback: Quat, edges: &[Edge]) -> Curve<Quat> {
+        let (Some(&first), Some(&t_end)) = (self.values.get(p), times.last()) else {
+            return Curve::constant(fallback);
+        };
+        if p >= self.per {
             return Curve::constant(fallback);
         }
         let blocks = self.values.chunks_exact(self.per);
         if let Some(still) = still_curve(blocks.clone().map(|b| b[p]), fallback) {
             return still;
         }
-        let first = self.values[p];
         // A run of equal keys is keyed at its first and last time, as every_key keys it.
-        // Blocks by index (zipping the starts with the blocks compiled to a slower loop).
-        let count = self.starts.len().min(self.values.len() / self.per);
-        let (starts, finger) = (&self.starts[..count], &self.values[p..]);
-        let mut keys = KeyWriter::with_room(2 * count);
-        let (mut from, mut run) = (0, first);
-        for b in 1..count {
-            let q = finger[b * self.per];
+        let mut keys = KeyWriter::with_room(2 * (edges.len() + 1));
+        let (mut from, mut t_from, mut run) = (0, times[0], first);
+        for (e, q) in edges.iter().zip(blocks.skip(1).map(|b| b[p])) {
             if q != run {
-                keys.push(times[from], run);
-                let start = starts[b];
-                if start - 1 > from {
-                    keys.push(times[start - 1], run);
-                }
-                (from, run) = (start, q);
+                keys.push_run(t_from, e.before, run, e.key - 1 > from);
+                (from, t_from, run) = (e.key, e.at, q);
             }
         }
-        keys.push(times[from], run);
-        if nt - 1 > from {
-            keys.push(times[nt - 1], run);
-        }
+        keys.push_run(t_from, t_end, run, times.len() - 1 > from);
         keys.curve(first)
     }
+}
+
+/// Where a block after a hand's first starts: its key, that key's time and the time of the
+/// key before it (where a finger that changes there ends its run).
+struct Edge {
+    key: usize,
+    before: f32,
+    at: f32,
 }
 
 /// Key times and values written into room made for them beforehand: `Vec::push` may grow
@@ -246,6 +258,18 @@ impl KeyWriter {
         if let (Some(kt), Some(kv)) = (self.times.get_mut(i), self.values.get_mut(i)) {
             (*kt, *kv) = (t, q);
             self.len += 1;
+        }
+    }
+
+    /// A run's keys: its first at `t0`, and where `both` its last at `t1` (both slots are
+    /// written either way, with no branch; none past the room made).
+    fn push_run(&mut self, t0: f32, t1: f32, q: Quat, both: bool) {
+        let i = self.len;
+        let slots = (self.times.get_mut(i..i + 2), self.values.get_mut(i..i + 2));
+        if let (Some(kt), Some(kv)) = slots {
+            kt.copy_from_slice(&[t0, t1]);
+            kv.copy_from_slice(&[q, q]);
+            self.len += 1 + usize::from(both);
         }
     }
 
@@ -620,9 +644,19 @@ mod tests {
                     d.push(now[p]);
                 }
             }
+            let mut bones: Vec<BoneTrack> = bind
+                .iter()
+                .map(|&q| BoneTrack {
+                    bone: "b".into(),
+                    rest_translation: Vec3::ZERO,
+                    rotation: Curve::constant(q),
+                })
+                .collect();
+            let joints: Vec<usize> = (0..bind.len()).collect();
+            blocks.put_curves(&times, &joints, &bind, &mut bones);
             for (p, d) in dense.iter().enumerate() {
                 assert_eq!(
-                    blocks.curve(&times, p, bind[p]),
+                    bones[p].rotation,
                     every_key(&times, d, bind[p]),
                     "case {case}, finger {p}"
                 );
