@@ -9,6 +9,8 @@
 //! [`MAX_WRIST_SPEED`], that stretch of the timeline is played slower (a time warp), the
 //! rest of the clip keeps its timing, and sign spans move with the warp.
 
+use std::slice::ChunksExact;
+
 use glam::{Quat, Vec3, Vec3A};
 use signcast_clip::{BoneTrack, Clip, Curve};
 
@@ -192,27 +194,38 @@ impl FingerKeys {
                 }
             })
             .collect();
+        // Room for one finger's keys at a time (at most two a block), copied out at their
+        // number: no room zeroed and filled for each finger.
+        let mut keys = KeyWriter::with_room(2 * count);
+        let blocks = self.values.chunks_exact(self.per.max(1));
         for (p, &j) in joints.iter().enumerate() {
             if let Some(b) = bones.get_mut(j) {
-                b.rotation = self.curve(times, p, bind[j], &edges);
+                b.rotation = self.curve(times, p, bind[j], &edges, blocks.clone(), &mut keys);
             }
         }
     }
 
-    /// The curve of finger `p`: what [`every_key`] makes of its key at every time.
-    fn curve(&self, times: &[f32], p: usize, fallback: Quat, edges: &[Edge]) -> Curve<Quat> {
+    /// The curve of finger `p`: what [`every_key`] makes of its key at every time. `blocks`
+    /// are the hand's, `edges` where each after the first starts; the keys are written in `keys`.
+    fn curve(
+        &self,
+        times: &[f32],
+        p: usize,
+        fallback: Quat,
+        edges: &[Edge],
+        blocks: ChunksExact<'_, Quat>,
+        keys: &mut KeyWriter,
+    ) -> Curve<Quat> {
         let (Some(&first), Some(&t_end)) = (self.values.get(p), times.last()) else {
             return Curve::constant(fallback);
         };
         if p >= self.per {
             return Curve::constant(fallback);
         }
-        let blocks = self.values.chunks_exact(self.per);
         if let Some(still) = still_curve(blocks.clone().map(|b| b[p]), fallback) {
             return still;
         }
         // A run of equal keys is keyed at its first and last time, as every_key keys it.
-        let mut keys = KeyWriter::with_room(2 * (edges.len() + 1));
         let (mut from, mut t_from, mut run) = (0, times[0], first);
         for (e, q) in edges.iter().zip(blocks.skip(1).map(|b| b[p])) {
             if q != run {
@@ -221,7 +234,7 @@ impl FingerKeys {
             }
         }
         keys.push_run(t_from, t_end, run, times.len() - 1 > from);
-        keys.curve(first)
+        keys.take_curve(first)
     }
 }
 
@@ -279,6 +292,14 @@ impl KeyWriter {
         self.times.truncate(self.len);
         self.values.truncate(self.len);
         Curve::new(self.times, self.values).unwrap_or_else(|_| Curve::constant(first))
+    }
+
+    /// The curve through the keys written, copied out (the room is written again from its
+    /// start).
+    fn take_curve(&mut self, first: Quat) -> Curve<Quat> {
+        let n = std::mem::take(&mut self.len).min(self.times.len());
+        let (times, values) = (self.times[..n].to_vec(), self.values[..n].to_vec());
+        Curve::new(times, values).unwrap_or_else(|_| Curve::constant(first))
     }
 }
 
