@@ -621,7 +621,9 @@ fn unit_enough(q: Quat) -> bool {
 /// `chord2` (the chord between unit quaternions is about half the angle between them, so
 /// 1e-8 is an angle under 2e-4 rad), without acos (imprecise this close to 1).
 fn same_rotation(a: Quat, b: Quat, chord2: f32) -> bool {
-    (a - b).length_squared().min((a + b).length_squared()) < chord2
+    // Each sign tested in turn, not their minimum: the same answer (a NaN fails either way)
+    // without min's NaN handling, and the nearer sign (the usual one) answers alone.
+    (a - b).length_squared() < chord2 || (a + b).length_squared() < chord2
 }
 
 #[cfg(test)]
