@@ -198,35 +198,39 @@ impl FingerKeys {
         // number: no room zeroed and filled for each finger.
         let mut keys = KeyWriter::with_room(2 * count);
         let blocks = self.values.chunks_exact(self.per.max(1));
+        // Each finger's first rotation, tested once a hand (no blocks, no keys or a joint past
+        // the blocks: its fallback).
+        let first_block = blocks.clone().next().filter(|_| !times.is_empty());
         for (p, &j) in joints.iter().enumerate() {
             if let Some(b) = bones.get_mut(j) {
-                b.rotation = self.curve(times, p, bind[j], &edges, blocks.clone(), &mut keys);
+                b.rotation = match first_block.and_then(|f| f.get(p)) {
+                    Some(&first) => self.curve(times, p, first, &edges, blocks.clone(), &mut keys),
+                    None => Curve::constant(bind[j]),
+                };
             }
         }
     }
 
-    /// The curve of finger `p`: what [`every_key`] makes of its key at every time. `blocks`
-    /// are the hand's, `edges` where each after the first starts; the keys are written in `keys`.
+    /// The curve of finger `p`, `first` in the first block: what [`every_key`] makes of its
+    /// key at every time. `blocks` are the hand's, `edges` where each after the first starts;
+    /// the keys are written in `keys`.
     fn curve(
         &self,
         times: &[f32],
         p: usize,
-        fallback: Quat,
+        first: Quat,
         edges: &[Edge],
         blocks: ChunksExact<'_, Quat>,
         keys: &mut KeyWriter,
     ) -> Curve<Quat> {
-        let (Some(&first), Some(&t_end)) = (self.values.get(p), times.last()) else {
-            return Curve::constant(fallback);
+        let (Some(&t0), Some(&t_end)) = (times.first(), times.last()) else {
+            return Curve::constant(first);
         };
-        if p >= self.per {
-            return Curve::constant(fallback);
-        }
-        if let Some(still) = still_curve(blocks.clone().map(|b| b[p]), fallback) {
+        if let Some(still) = still_curve(blocks.clone().map(|b| b[p]), first) {
             return still;
         }
         // A run of equal keys is keyed at its first and last time, as every_key keys it.
-        let (mut from, mut t_from, mut run) = (0, times[0], first);
+        let (mut from, mut t_from, mut run) = (0, t0, first);
         for (e, q) in edges.iter().zip(blocks.skip(1).map(|b| b[p])) {
             if q != run {
                 keys.push_run(t_from, e.before, run, e.key - 1 > from);
