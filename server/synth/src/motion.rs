@@ -3,6 +3,7 @@
 //! wrist or the fingers on top — combined in sequence, in parallel (their changes add up),
 //! per hand (split) and repeated.
 
+use std::cell::RefCell;
 use std::f32::consts::{PI, TAU};
 
 use glam::{Mat4, Quat, Vec3, Vec3A, Vec4};
@@ -1160,6 +1161,10 @@ pub struct Planner<'a> {
     /// The hand plans a part of a parallel group beside a movement: a posture change without
     /// a location there keeps the palm centre in place, not the wrist.
     pub beside_movement: bool,
+    /// Spare poses for the parts of the parallel groups the planner evaluates
+    /// ([`Planner::eval_into`]), kept while one sign is planned (`None`: each evaluation
+    /// allocates its own).
+    pub pool: Option<&'a RefCell<Vec<HandPose>>>,
 }
 
 /// The hands' first relation in a two-handed sign, to which a later bare hand constellation
@@ -1210,11 +1215,22 @@ impl<'a> Planner<'a> {
             mirror_config: false,
             rejoin: None,
             beside_movement: false,
+            pool: None,
         }
     }
 }
 
 impl Planner<'_> {
+    /// [`Item::eval_into`] with the planner's spare poses for parallel parts: a group's part
+    /// pose and its fingers are allocated once for the sign, not at every group (measured: a
+    /// throwaway pool was a tenth of the 2,700 instructions of a target's evaluation).
+    fn eval_into(&self, item: &Item, t: f32, out: &mut HandPose) {
+        match self.pool {
+            Some(pool) => item.eval_in(t, out, &mut pool.borrow_mut(), true),
+            None => item.eval_into(t, out),
+        }
+    }
+
     fn dir(&self, code: &str) -> Vec3 {
         let mut v = orientation::direction(code).unwrap_or(Vec3::Z);
         if self.mirror {
@@ -1501,7 +1517,7 @@ impl Planner<'_> {
                     parts.push(items);
                 }
                 let item = Item::par(t0, t1.max(t0 + 1e-3), start, parts);
-                item.eval_into(t1, &mut st.pose);
+                self.eval_into(&item, t1, &mut st.pose);
                 *ends_last = item.end() == t1;
                 if let Some(cfg) = cfg {
                     st.cfg = cfg;
@@ -1839,7 +1855,7 @@ impl Planner<'_> {
                     ),
                 ));
                 let item = Item::par(t0, t1.max(t0 + 1e-3), start, vec![inner, vec![fix_stroke]]);
-                item.eval_into(t1, &mut st.pose);
+                self.eval_into(&item, t1, &mut st.pose);
                 *ends_last = item.end() == t1;
                 st.cfg = cfg;
                 st.place = sub_place;

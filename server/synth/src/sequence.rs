@@ -2,6 +2,8 @@
 //! posture reached by a lax transition, its motions, the next sign from where the last one
 //! ended, and the clip's tracks sampled from the hands' timelines through arm IK.
 
+use std::cell::RefCell;
+
 use glam::{Quat, Vec3};
 use signcast_clip::SignSpan;
 use signcast_sigml::document::{
@@ -557,6 +559,8 @@ fn plan_manual(
     let mut ends = [t_motion, t_motion];
     // Each hand's pose at the end of its last item where planning left it there.
     let mut known_end: [Option<HandPose>; 2] = [None, None];
+    // Spare poses for both hands' planners (see `Planner::pool`).
+    let pool = RefCell::new(Vec::new());
     // The non-dominant hand first: the dominant hand may aim at it.
     for h in [1usize, 0] {
         let partner_items = if h == 0 {
@@ -587,6 +591,7 @@ fn plan_manual(
         p.home = Some(home);
         p.both = both;
         p.rejoin = rejoin.as_ref();
+        p.pool = Some(&pool);
         let target = if h == 1 && !nd_active {
             rig.wait[1].clone()
         } else {
