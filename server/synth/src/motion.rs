@@ -129,7 +129,10 @@ pub struct Stroke {
     pub t0: f32,
     pub t1: f32,
     from: HandPose,
-    to: HandPose,
+    /// The end's wrist and rotation; its fingers are `from`'s unless they change (kept by
+    /// [`FingerChange::Blend`]): a stroke keeping its handshape holds one copy of them.
+    to_wrist: Vec3,
+    to_rot: Quat,
     pub path: Path,
     pub profile: Profile,
     /// Whether a change of handshape leads the wrist ([`Profile::fingers`]) although this
@@ -171,11 +174,14 @@ impl TurnRef {
 enum FingerChange {
     /// The same rotations at both ends (most strokes keep their handshape): copied.
     Keep,
-    /// A change of handshape: each joint's `to − from` on the short arc, so that the blend at
-    /// every key is `from + s·delta`, normalised (what
+    /// A change of handshape to `to`: each joint's `to − from` on the short arc, so that the
+    /// blend at every key is `from + s·delta`, normalised (what
     /// [`Quat::interpolate`](signcast_clip::Interpolate) computes, without the arc test and the
     /// difference each time), four joints at a time (as many as both ends have).
-    Blend(Vec<BlendLanes>),
+    Blend {
+        to: Vec<Quat>,
+        lanes: Vec<BlendLanes>,
+    },
 }
 
 /// Four joints of a [`FingerChange::Blend`], one in each lane of the components' vectors
@@ -200,7 +206,7 @@ impl BlendLanes {
 }
 
 impl FingerChange {
-    fn between(from: &[Quat], to: &[Quat]) -> Self {
+    fn between(from: &[Quat], to: Vec<Quat>) -> Self {
         if from == to {
             return FingerChange::Keep;
         }
@@ -222,7 +228,7 @@ impl FingerChange {
                 }
             })
             .collect();
-        FingerChange::Blend(lanes)
+        FingerChange::Blend { to, lanes }
     }
 }
 
@@ -307,7 +313,7 @@ impl Item {
     /// (`any`, `us`, `almirah`, `cobbler` turn the long way).
     pub fn turn_from(&mut self, neutral: Quat, lean: Vec3) {
         self.for_each_stroke_mut(&mut |s| {
-            s.turn_ref = Some(TurnRef::new(neutral, lean, s.from.rot, s.to.rot));
+            s.turn_ref = Some(TurnRef::new(neutral, lean, s.from.rot, s.to_rot));
         });
     }
 
@@ -361,8 +367,8 @@ impl Item {
             Item::Stroke(s) => {
                 s.fingers == FingerChange::Keep
                     && s.path == Path::Line
-                    && s.from.wrist == s.to.wrist
-                    && s.from.rot == s.to.rot
+                    && s.from.wrist == s.to_wrist
+                    && s.from.rot == s.to_rot
             }
             Item::Par { .. } | Item::Replayed { .. } => false,
         }
@@ -603,7 +609,7 @@ fn keep_part(item: &Item, start: &HandPose, fingers: bool) -> Option<Item> {
     };
     match item {
         Item::Stroke(s) if s.path == Path::Line => {
-            let (mut from, mut to) = (s.from.clone(), s.to.clone());
+            let (mut from, mut to) = (s.from.clone(), s.to_pose());
             hold(&mut from);
             hold(&mut to);
             Some(Item::Stroke(Stroke {
@@ -837,17 +843,17 @@ impl Stroke {
         path: Path,
         profile: Profile,
     ) -> Self {
-        let fingers = FingerChange::between(&from.fingers, &to.fingers);
-        let still_rot = Self::still_rot(&from, &to);
+        let still_rot = Self::still_rot(from.rot, to.rot);
         Self {
             t0,
             t1,
+            to_wrist: to.wrist,
+            to_rot: to.rot,
+            fingers: FingerChange::between(&from.fingers, to.fingers),
             from,
-            to,
             path,
             profile,
             lead: false,
-            fingers,
             turn_ref: None,
             still_rot,
         }
@@ -855,19 +861,20 @@ impl Stroke {
 
     /// A stroke's rotation from `from` to `to` where it does not turn. Not blended: a blend
     /// of equal values differs from them by rounding, and a hold would tremble by that much.
-    fn still_rot(from: &HandPose, to: &HandPose) -> Option<Quat> {
-        (from.rot == to.rot).then(|| from.rot.normalize())
+    fn still_rot(from: Quat, to: Quat) -> Option<Quat> {
+        (from == to).then(|| from.normalize())
     }
 
     /// A stroke that starts and ends in `pose` (held, or moving on the spot along `path`): its
-    /// fingers are kept without comparing them joint by joint.
+    /// fingers are kept without comparing them joint by joint (nor copied for its end).
     pub fn staying(t0: f32, t1: f32, pose: HandPose, path: Path, profile: Profile) -> Self {
         Self {
             t0,
             t1,
-            still_rot: Self::still_rot(&pose, &pose),
-            from: pose.clone(),
-            to: pose,
+            still_rot: Self::still_rot(pose.rot, pose.rot),
+            to_wrist: pose.wrist,
+            to_rot: pose.rot,
+            from: pose,
             path,
             profile,
             lead: false,
@@ -878,7 +885,19 @@ impl Stroke {
 
     /// Whether the stroke takes the wrist somewhere else (more than a centimetre).
     fn travels(&self) -> bool {
-        (self.to.wrist - self.from.wrist).length_squared() > 1e-4
+        (self.to_wrist - self.from.wrist).length_squared() > 1e-4
+    }
+
+    /// The pose the stroke ends in.
+    fn to_pose(&self) -> HandPose {
+        HandPose {
+            wrist: self.to_wrist,
+            rot: self.to_rot,
+            fingers: match &self.fingers {
+                FingerChange::Keep => self.from.fingers.clone(),
+                FingerChange::Blend { to, .. } => to.clone(),
+            },
+        }
     }
 
     /// Whether the stroke leaves the fingers as it starts with them: it keeps its handshape and
@@ -889,12 +908,13 @@ impl Stroke {
 
     /// Makes the stroke end in `to` instead.
     pub fn set_to(&mut self, to: HandPose) {
-        self.fingers = FingerChange::between(&self.from.fingers, &to.fingers);
+        self.fingers = FingerChange::between(&self.from.fingers, to.fingers);
         if let Some(r) = &mut self.turn_ref {
             r.flip_to = seen_negated(to.rot, r.neutral, r.lean);
         }
-        self.still_rot = Self::still_rot(&self.from, &to);
-        self.to = to;
+        self.still_rot = Self::still_rot(self.from.rot, to.rot);
+        self.to_wrist = to.wrist;
+        self.to_rot = to.rot;
     }
 
     pub fn eval(&self, t: f32) -> HandPose {
@@ -919,10 +939,10 @@ impl Stroke {
         let s = self.profile.at(u);
         // What does not move is not blended: a blend of equal values differs from them by
         // rounding, and a hold would tremble by that much.
-        let mut wrist = if self.from.wrist == self.to.wrist {
+        let mut wrist = if self.from.wrist == self.to_wrist {
             self.from.wrist
         } else {
-            self.from.wrist.lerp(self.to.wrist, s)
+            self.from.wrist.lerp(self.to_wrist, s)
         };
         let mut rot = if let Some(still) = self.still_rot {
             still
@@ -931,10 +951,10 @@ impl Stroke {
                 Some(r) => {
                     let seen = |q: Quat, flip: bool| if flip { -q } else { q };
                     let a = seen(self.from.rot, r.flip_from);
-                    let b = seen(self.to.rot, r.flip_to);
+                    let b = seen(self.to_rot, r.flip_to);
                     blend_as_seen(a, b, s)
                 }
-                None => nlerp(self.from.rot, self.to.rot, s),
+                None => nlerp(self.from.rot, self.to_rot, s),
             }
         };
         if fingers {
@@ -945,7 +965,7 @@ impl Stroke {
                     out.fingers.clear();
                     out.fingers.extend_from_slice(&self.from.fingers);
                 }
-                FingerChange::Blend(lanes) => {
+                FingerChange::Blend { to, lanes } => {
                     // A handshape changing on the way leads the wrist; one changing in place
                     // keeps the move's profile (measured on `temple`, `welcome`, `quote`).
                     let s = if self.lead || self.travels() {
@@ -955,7 +975,7 @@ impl Stroke {
                     };
                     let s = Vec4::splat(s);
                     // Mostly the length the last key left: nothing to do but overwrite.
-                    let joints = self.from.fingers.len().min(self.to.fingers.len());
+                    let joints = self.from.fingers.len().min(to.len());
                     out.fingers.resize(joints, Quat::IDENTITY);
                     // Whole fours and lanes zipped as slices (one count for both), the rest
                     // after them.
@@ -993,7 +1013,7 @@ impl Stroke {
                 wrist += *amp * (w * (1.0 + *grow * (2.0 * s - 1.0)));
             }
             Path::Ellipse(o) => {
-                wrist = o.at(self.from.wrist, self.to.wrist - self.from.wrist, s);
+                wrist = o.at(self.from.wrist, self.to_wrist - self.from.wrist, s);
             }
             Path::Circle {
                 centre,
@@ -1002,7 +1022,7 @@ impl Stroke {
             } => {
                 let r = self.from.wrist - *centre;
                 let q = Quat::from_axis_angle(*axis, angle * s);
-                wrist = *centre + q * r + (self.to.wrist - self.from.wrist) * s;
+                wrist = *centre + q * r + (self.to_wrist - self.from.wrist) * s;
             }
             Path::Wrist {
                 axis_local,
@@ -2503,7 +2523,7 @@ fn scale_items(items: &mut [Item], origin: Vec3, k: f32) {
         match it {
             Item::Stroke(s) => {
                 s.from.wrist = at(s.from.wrist);
-                s.to.wrist = at(s.to.wrist);
+                s.to_wrist = at(s.to_wrist);
                 match &mut s.path {
                     Path::Arc { bulge } => *bulge *= k,
                     Path::Zigzag { amp, .. } => *amp *= k,
@@ -2517,7 +2537,7 @@ fn scale_items(items: &mut [Item], origin: Vec3, k: f32) {
                 }
                 // Larger, so perhaps too fast for the step limit.
                 s.profile = s.profile.limited(
-                    (s.to.wrist - s.from.wrist).length(),
+                    (s.to_wrist - s.from.wrist).length(),
                     (s.t1 - s.t0).max(1e-6),
                     crate::timing::STEP_FPS,
                     crate::timing::MAX_STEP,
@@ -2543,7 +2563,7 @@ pub(crate) fn turn_circles_half(items: &mut [Item]) -> bool {
             if let Path::Circle { centre, axis, .. } = s.path {
                 let half = Quat::from_axis_angle(axis, PI);
                 s.from.wrist = centre + half * (s.from.wrist - centre);
-                s.to.wrist = centre + half * (s.to.wrist - centre);
+                s.to_wrist = centre + half * (s.to_wrist - centre);
                 turned = true;
             }
         });
