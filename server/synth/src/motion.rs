@@ -195,6 +195,20 @@ struct BlendLanes {
 }
 
 impl BlendLanes {
+    /// Four joints from `a` to `b` (laid out by [`lanes`]), each `b` taken on the short arc
+    /// from its `a`: negated where their dot product is negative, summed as glam's `Quat::dot`
+    /// sums it, `(x·x' + z·z') + (y·y' + w·w')` (so the same joints negated as joint by joint,
+    /// without a dot product's shuffles for each).
+    fn between(a: [Vec4; 4], b: [Vec4; 4]) -> Self {
+        let dot = (a[0] * b[0] + a[2] * b[2]) + (a[1] * b[1] + a[3] * b[3]);
+        let negated = dot.cmplt(Vec4::ZERO);
+        let b = b.map(|c| Vec4::select(negated, -c, c));
+        Self {
+            from: a,
+            delta: [0, 1, 2, 3].map(|c| b[c] - a[c]),
+        }
+    }
+
     /// The four joints at progress `s`: `from + s·delta` normalised, each joint's components
     /// in a vector. The operations of glam's `Quat` blend and `normalize` in their order, so
     /// the same bits (its dot product sums `(x² + z²) + (y² + w²)`).
@@ -211,22 +225,20 @@ impl FingerChange {
             return FingerChange::Keep;
         }
         let joints = from.len().min(to.len());
-        let joint = |k: usize| match (from.get(k), to.get(k)) {
-            (Some(&a), Some(&b)) => {
-                let b = if a.dot(b) < 0.0 { -b } else { b };
-                (Vec4::from(a), Vec4::from(b - a))
-            }
-            _ => (Vec4::W, Vec4::ZERO),
+        let whole = joints - joints % 4;
+        // The last four padded with the identity at both ends (unmoved).
+        let padded = |q: &[Quat]| {
+            let mut four = [Quat::IDENTITY; 4];
+            four[..joints - whole].copy_from_slice(&q[whole..joints]);
+            four
         };
-        let lanes = (0..joints)
-            .step_by(4)
-            .map(|k| {
-                let four = [0, 1, 2, 3].map(|i| joint(k + i));
-                BlendLanes {
-                    from: transposed(four.map(|j| j.0)),
-                    delta: transposed(four.map(|j| j.1)),
-                }
-            })
+        let last = (whole < joints).then(|| (padded(from), padded(&to)));
+        let lanes = from[..whole]
+            .chunks_exact(4)
+            .zip(to[..whole].chunks_exact(4))
+            .map(|(a, b)| (lanes(a), lanes(b)))
+            .chain(last.map(|(a, b)| (lanes(&a), lanes(&b))))
+            .map(|(a, b)| BlendLanes::between(a, b))
             .collect();
         FingerChange::Blend { to, lanes }
     }
