@@ -1363,7 +1363,7 @@ impl Planner<'_> {
     fn plan_on_copy_timed(&self, m: &Motion, dur: f32, st: &State, t0: f32) -> (State, Vec<Item>) {
         let mut sub = st.clone();
         let mut t = t0;
-        let mut items = Vec::new();
+        let mut items = Vec::with_capacity(4);
         self.plan_timed(m, dur, &mut sub, &mut t, &mut items, &mut false);
         (sub, items)
     }
@@ -1664,7 +1664,8 @@ impl Planner<'_> {
                 // nested target, as in `boat`) is what this target's own configuration
                 // builds on. It is planned on the state itself, every part of which the target
                 // sets again.
-                let mut inner = Vec::new();
+                // Room for what a first push would make room for, without growing into it.
+                let mut inner = Vec::with_capacity(4);
                 let mut t_inner = t0;
                 let d = self.duration(motion);
                 self.plan_timed(motion, d, st, &mut t_inner, &mut inner, &mut false);

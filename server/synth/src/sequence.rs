@@ -555,7 +555,8 @@ fn plan_manual(
     };
     let trans = natural.max(crate::timing::min_duration(far, Profile::Linear));
     let t_motion = start + trans;
-    let mut items: [Vec<Item>; 2] = [Vec::new(), Vec::new()];
+    // Room for what a first push would make room for, without growing into it.
+    let mut items: [Vec<Item>; 2] = [Vec::with_capacity(4), Vec::with_capacity(4)];
     let mut ends = [t_motion, t_motion];
     // Each hand's pose at the end of its last item where planning left it there.
     let mut known_end: [Option<HandPose>; 2] = [None, None];
