@@ -90,6 +90,9 @@ impl<T: Interpolate> Curve<T> {
 
     /// A curve through the given keys. Times must be finite and strictly increasing, and there
     /// must be as many values as times, at least one.
+    // Inlined into the curve makers: a call's fixed cost was most of its price for the dozen
+    // keys of a typical moving curve, and the maker's own key count folds into the checks.
+    #[inline]
     pub fn new(times: Vec<f32>, values: Vec<T>) -> Result<Self, ClipError> {
         if times.is_empty() || times.len() != values.len() {
             return Err(ClipError::KeyCount {
