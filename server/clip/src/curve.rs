@@ -142,6 +142,16 @@ impl<T: Interpolate> Curve<T> {
         }
     }
 
+    /// The key times and values, as [`Curve::times`] and [`Curve::values`] read them, handed
+    /// back for reuse (keys added after the last then need no copy of the others).
+    pub fn into_keys(self) -> (Vec<f32>, Vec<T>) {
+        if self.times.is_empty() {
+            (vec![0.0], vec![self.first])
+        } else {
+            (self.times, self.values)
+        }
+    }
+
     /// True when the curve has a single key (it never changes).
     pub fn is_constant(&self) -> bool {
         self.times.len() <= 1
@@ -331,6 +341,19 @@ mod tests {
         assert_eq!(c.sample(1.5), 5.0);
         assert_eq!(c.sample(3.0), 5.0);
         assert_eq!(c.sample(9.0), 0.0);
+    }
+
+    #[test]
+    fn into_keys_hands_back_the_keys_read() {
+        let c = Curve::new(vec![1.0, 2.0], vec![3.0_f32, 4.0]).unwrap();
+        assert_eq!(
+            c.clone().into_keys(),
+            (c.times().to_vec(), c.values().to_vec())
+        );
+        let k = Curve::constant(5.0_f32);
+        assert_eq!(k.clone().into_keys(), (vec![0.0], vec![5.0]));
+        let one = Curve::new(vec![2.0], vec![6.0_f32]).unwrap();
+        assert_eq!(one.into_keys(), (vec![2.0], vec![6.0]));
     }
 
     #[test]

@@ -102,13 +102,35 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
             hold_keys.sort_by(|a, b| a.0.total_cmp(&b.0));
         }
         let last = times.last().copied().unwrap_or(0.0);
-        let moved: &[f32] = if ordered
+        // No hold comes before any key (a sign lengthened at its end, the common case), and
+        // adding the empty sum changes no bits: the keys stay where they are.
+        let unmoved = ordered
             && steps
                 .first()
-                .is_some_and(|&(h, p)| p == 0.0 && p.is_sign_negative() && !before(h, last))
+                .is_some_and(|&(h, p)| p == 0.0 && p.is_sign_negative() && !before(h, last));
+        // All hold keys (finite) at or after the last key, and the keys apart: the merge below
+        // would copy the keys as they are and append the hold keys but those near the last
+        // one kept. Appended to the curve's own vectors instead, the result valid as it was.
+        if unmoved
+            && hold_keys
+                .iter()
+                .all(|&(y, _, _)| y.is_finite() && last.total_cmp(&y).is_le())
+            && apart(times) == times.len()
         {
-            // No hold comes before any key (a sign lengthened at its end, the common case),
-            // and adding the empty sum changes no bits: the keys stay where they are.
+            let own = std::mem::replace(&mut b.rotation, Curve::constant(Quat::IDENTITY));
+            let (mut t, mut v) = own.into_keys();
+            for &(y, q, _) in &hold_keys {
+                if !t.last().is_some_and(|&l| near(y, l)) {
+                    t.push(y);
+                    v.push(q);
+                }
+            }
+            if let Ok(curve) = Curve::new(t, v) {
+                b.rotation = curve;
+            }
+            continue;
+        }
+        let moved: &[f32] = if unmoved {
             times
         } else {
             mapped.clear();
