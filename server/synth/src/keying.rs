@@ -571,8 +571,15 @@ pub(crate) fn compress(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Qu
         if nearly_still(q0, vals[i], next, s) {
             return true;
         }
-        let b = if q0.dot(next) < 0.0 { -next } else { next };
-        let guess = q0.lerp(b, s).normalize();
+        // glam's `lerp` (normalised, normalised again), with its flip of `next` where the dot
+        // product's sign bit is set done in one test: it flipped again what a negative product
+        // flipped here, but not a −0.0 (a NaN only makes a NaN guess, rejected either way).
+        let b = if q0.dot(next).is_sign_negative() {
+            -next
+        } else {
+            next
+        };
+        let guess = (q0 * (1.0 - s) + b * s).normalize().normalize();
         same_rotation(guess, vals[i], 1e-8)
     };
     // With `q0` unit, a key equal to it between two equal ones is dropped by the tests below
