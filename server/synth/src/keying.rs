@@ -564,13 +564,12 @@ pub(crate) fn compress(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Qu
     kt.push(times[0]);
     kv.push(first);
     let (mut t0, mut q0) = (times[0], first);
-    // Whether the line from the last kept key `(t0, q0)` to key `i + 1` passes close to key `i`.
+    // Whether the line from the last kept key `(t0, q0)` to key `i + 1` passes close to key `i`
+    // (a cheap sufficient test first, for keys within 2e-5 of a unit `q0`, cost more than it
+    // saved: the nonmanual bones' keys tested move, and held ones are skipped below).
     let interpolated = |t0: f32, q0: Quat, i: usize| {
         let s = (times[i] - t0) / (times[i + 1] - t0);
         let next = vals[i + 1];
-        if nearly_still(q0, vals[i], next, s) {
-            return true;
-        }
         // glam's `lerp` (normalised, normalised again), with its flip of `next` where the dot
         // product's sign bit is set done in one test: it flipped again what a negative product
         // flipped here, but not a −0.0 (a NaN only makes a NaN guess, rejected either way).
@@ -582,7 +581,7 @@ pub(crate) fn compress(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Qu
         let guess = (q0 * (1.0 - s) + b * s).normalize().normalize();
         same_rotation(guess, vals[i], 1e-8)
     };
-    // With `q0` unit, a key equal to it between two equal ones is dropped by the tests below
+    // With `q0` unit, a key equal to it between two equal ones is dropped by the test above
     // (`s` is inside (0, 1) for increasing times): held stretches skip the arithmetic, a run
     // of them in one scan (up to its last key, whose next differs).
     let mut q0_unit = unit_enough(q0);
@@ -610,20 +609,7 @@ pub(crate) fn compress(times: &[f32], vals: &[Quat], fallback: Quat) -> Curve<Qu
     Curve::new(kt, kv).unwrap_or_else(|_| Curve::constant(first))
 }
 
-/// A cheap sufficient test for the interpolation test of [`compress`] passing: `q0` a unit
-/// quaternion (to 5e-6), `cur` and `next` within a chord of 2e-5 of it, `s` in [0, 1]. Then the
-/// normalised lerp guess lies within 2e-5 (the step) + 2.5e-5 (its normalisation) + rounding of
-/// `q0`, so within 7e-5 of `cur`: a squared chord under 5e-9 < 1e-8, and the full test would
-/// have dropped the key too (a held pose, or finger joints that only change by rounding).
-fn nearly_still(q0: Quat, cur: Quat, next: Quat, s: f32) -> bool {
-    const CHORD2: f32 = 4e-10;
-    (0.0..=1.0).contains(&s)
-        && (cur - q0).length_squared() < CHORD2
-        && (next - q0).length_squared() < CHORD2
-        && unit_enough(q0)
-}
-
-/// The unit-length condition of [`nearly_still`].
+/// Whether `q` is a unit quaternion to 5e-6.
 fn unit_enough(q: Quat) -> bool {
     (q.length_squared() - 1.0).abs() < 1e-5
 }
