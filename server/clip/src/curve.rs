@@ -142,14 +142,21 @@ impl<T: Interpolate> Curve<T> {
         }
     }
 
-    /// The key times and values, as [`Curve::times`] and [`Curve::values`] read them, handed
-    /// back for reuse (keys added after the last then need no copy of the others).
-    pub fn into_keys(self) -> (Vec<f32>, Vec<T>) {
-        if self.times.is_empty() {
-            (vec![0.0], vec![self.first])
-        } else {
-            (self.times, self.values)
+    /// Appends a key after the last one (a track lengthened at its end keeps its keys, with no
+    /// copy of them). Fails, changing nothing, unless `t` is finite and later than the last.
+    pub fn push(&mut self, t: f32, value: T) -> Result<(), ClipError> {
+        let n = self.times().len();
+        if !(t.is_finite() && self.times().last().is_none_or(|&last| t > last)) {
+            return Err(ClipError::KeyOrder { index: n });
         }
+        if self.times.is_empty() {
+            // A constant curve reads as one key at 0: stored as one before the second.
+            self.times.push(0.0);
+            self.values.push(self.first);
+        }
+        self.times.push(t);
+        self.values.push(value);
+        Ok(())
     }
 
     /// True when the curve has a single key (it never changes).
@@ -344,16 +351,21 @@ mod tests {
     }
 
     #[test]
-    fn into_keys_hands_back_the_keys_read() {
-        let c = Curve::new(vec![1.0, 2.0], vec![3.0_f32, 4.0]).unwrap();
+    fn push_appends_later_keys_only() {
+        let mut c = Curve::new(vec![1.0, 2.0], vec![3.0_f32, 4.0]).unwrap();
+        c.push(2.5, 5.0).unwrap();
         assert_eq!(
-            c.clone().into_keys(),
-            (c.times().to_vec(), c.values().to_vec())
+            c,
+            Curve::new(vec![1.0, 2.0, 2.5], vec![3.0, 4.0, 5.0]).unwrap()
         );
-        let k = Curve::constant(5.0_f32);
-        assert_eq!(k.clone().into_keys(), (vec![0.0], vec![5.0]));
-        let one = Curve::new(vec![2.0], vec![6.0_f32]).unwrap();
-        assert_eq!(one.into_keys(), (vec![2.0], vec![6.0]));
+        for t in [2.5, 1.0, f32::NAN, f32::INFINITY] {
+            assert!(c.push(t, 6.0).is_err());
+        }
+        assert_eq!(c.times(), &[1.0, 2.0, 2.5]);
+        let mut k = Curve::constant(5.0_f32);
+        k.push(1.0, 6.0).unwrap();
+        assert_eq!(k, Curve::new(vec![0.0, 1.0], vec![5.0, 6.0]).unwrap());
+        assert_eq!(k.sample(0.5), 5.5);
     }
 
     #[test]

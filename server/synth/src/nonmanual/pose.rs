@@ -110,23 +110,18 @@ pub fn retime(clip: &mut Clip, holds: &[Hold]) {
                 .is_some_and(|&(h, p)| p == 0.0 && p.is_sign_negative() && !before(h, last));
         // All hold keys (finite) at or after the last key, and the keys apart: the merge below
         // would copy the keys as they are and append the hold keys but those near the last
-        // one kept. Appended to the curve's own vectors instead, the result valid as it was.
+        // one kept. Appended to the curve itself instead.
         if unmoved
             && hold_keys
                 .iter()
                 .all(|&(y, _, _)| y.is_finite() && last.total_cmp(&y).is_le())
             && apart(times) == times.len()
         {
-            let own = std::mem::replace(&mut b.rotation, Curve::constant(Quat::IDENTITY));
-            let (mut t, mut v) = own.into_keys();
             for &(y, q, _) in &hold_keys {
-                if !t.last().is_some_and(|&l| near(y, l)) {
-                    t.push(y);
-                    v.push(q);
+                if !b.rotation.times().last().is_some_and(|&l| near(y, l)) {
+                    // Cannot fail: `y` is finite and, not near the last key, later than it.
+                    let _ = b.rotation.push(y, q);
                 }
-            }
-            if let Ok(curve) = Curve::new(t, v) {
-                b.rotation = curve;
             }
             continue;
         }
