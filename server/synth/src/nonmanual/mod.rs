@@ -371,7 +371,8 @@ fn key_times(duration: f32, rate: f32, envs: &[Envelope]) -> Vec<f32> {
         0.0
     };
     let rate = crate::keying::clamp_rate(rate);
-    let keep = |x: &f32| x.is_finite() && *x >= 0.0 && *x <= d;
+    // Finite as `d` is: no other test for it.
+    let keep = |x: &f32| *x >= 0.0 && *x <= d;
     // The boundaries kept, as their `total_cmp` keys: sorting and merging compare integers.
     let mut extra: Vec<i32> = Vec::with_capacity(envs.len() * 6);
     for e in envs {
