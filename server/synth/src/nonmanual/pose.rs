@@ -442,8 +442,7 @@ fn joint_keys(
                 // once while the rotation holds (a held segment, before the first key or after
                 // the last), and again for each run, whose `d` is new.
                 let mut made: Option<Quat> = None;
-                vals.resize(end, Quat::IDENTITY);
-                for (v, &tj) in vals[i..end].iter_mut().zip(&t[i..end]) {
+                vals.extend(t[i..end].iter().map(|&tj| {
                     let (moved, was) = match &mut own {
                         Some((head, was)) => match head.step(tj) {
                             Some(q) => {
@@ -463,8 +462,8 @@ fn joint_keys(
                         _ => turn(was, d),
                     };
                     made = Some(r);
-                    *v = r;
-                }
+                    r
+                }));
             }
         }
         i = end;
