@@ -23,7 +23,9 @@ pub struct FingerShaper {
 #[derive(Debug)]
 struct Made {
     hand: Hand,
-    spec: ShapeSpec,
+    /// The configuration it was made for: later ones are compared with it field by field
+    /// ([`ShapeSpec::same`]), cheaper than building and comparing their specs.
+    cfg: HandConfig,
     fingers: Vec<Quat>,
 }
 
@@ -104,18 +106,19 @@ impl FingerShaper {
         if self.shapes.hands.is_none() || cfg.handshape.is_none() {
             return self.rest(hand);
         }
-        let spec = ShapeSpec::of(cfg);
         let made = self.made.as_ref().and_then(|m| m.lock().ok());
         if let Some(made) = &made
-            && let Some(m) = made.iter().find(|m| m.hand == hand && m.spec == spec)
+            && let Some(m) = made
+                .iter()
+                .find(|m| m.hand == hand && ShapeSpec::same(&m.cfg, cfg))
         {
             return m.fingers.clone();
         }
-        let fingers = self.shapes.make(hand, &spec);
+        let fingers = self.shapes.make(hand, &ShapeSpec::of(cfg));
         if let Some(mut made) = made {
             made.push(Made {
                 hand,
-                spec,
+                cfg: cfg.clone(),
                 fingers: fingers.clone(),
             });
         }

@@ -148,6 +148,11 @@ impl ShapeSpec {
     pub fn of(config: &HandConfig) -> ShapeSpec {
         ShapeSpec(params::Spec::from_config(config))
     }
+
+    /// Whether `a` and `b` have the same handshape part (`ShapeSpec::of` equal for both).
+    pub fn same(a: &HandConfig, b: &HandConfig) -> bool {
+        params::Spec::same_config(a, b)
+    }
 }
 
 /// Why a hand shape cannot be made.

@@ -125,6 +125,25 @@ impl Spec {
         }
     }
 
+    /// Whether `a` and `b` agree in every field [`Spec::from_config`] reads, so give the same
+    /// spec: checked without building either spec (and its vectors).
+    pub fn same_config(a: &HandConfig, b: &HandConfig) -> bool {
+        a.handshape == b.handshape
+            && a.second_handshape == b.second_handshape
+            && a.splay == b.splay
+            && a.mainbend == b.mainbend
+            && a.second_mainbend == b.second_mainbend
+            && a.thumbpos == b.thumbpos
+            && a.second_thumbpos == b.second_thumbpos
+            && a.ceeopening == b.ceeopening
+            && a.second_ceeopening == b.second_ceeopening
+            && a.specialfingers == b.specialfingers
+            && a.exempteddigits == b.exempteddigits
+            && a.bend == b.bend
+            && a.thumbenclosed == b.thumbenclosed
+            && a.thumbbetween == b.thumbbetween
+    }
+
     /// COMMON's wait-gesture hand: flat, every finger joint bent one unit, the thumb vector
     /// `1 1 3 1 0`.
     pub fn relaxed() -> Spec {
