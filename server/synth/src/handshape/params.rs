@@ -477,8 +477,13 @@ pub(crate) fn compute(
 
 /// Config numbers are user data: a `NaN` or `inf` in a table must not reach the rotations.
 fn finite(p: ShapeParams, name: &str) -> Result<ShapeParams, HandshapeError> {
-    let ok = p.fingers.iter().all(|f| f.iter().all(|v| v.is_finite()))
-        && p.thumb.iter().all(|v| v.is_finite());
+    // All 21 numbers tested without stopping at the first bad one: vector compares.
+    let ok = p
+        .fingers
+        .as_flattened()
+        .iter()
+        .chain(&p.thumb)
+        .fold(true, |ok, v| ok & v.is_finite());
     if ok {
         Ok(p)
     } else {
@@ -565,16 +570,17 @@ fn single(
         thumbs.map_or_else(|| class.get("thumbbent").is_some(), |t| t.has_thumbbent);
 
     if let Some(mb) = &spec.mainbend {
-        let m: Vec<f32> = match mb {
+        // Borrowed where it can be: no vector made for it.
+        let joints: [f32; 3];
+        let m: &[f32] = match mb {
             BendSpec::Named(n) => match class.get(n.code()) {
-                Some(b) => b.0.clone(),
-                None => Bend::Named(*n)
-                    .joints()
-                    .iter()
-                    .map(|&v| f32::from(v))
-                    .collect(),
+                Some(b) => &b.0,
+                None => {
+                    joints = Bend::Named(*n).joints().map(f32::from);
+                    &joints
+                }
             },
-            BendSpec::Numbers(v) => v.clone(),
+            BendSpec::Numbers(v) => v,
         };
         if m.len() < 3 {
             return Err(HandshapeError::BadVector {
@@ -652,13 +658,13 @@ fn single(
     }
     for (i, f) in fingers.iter_mut().enumerate() {
         if let Some(b) = spec.bend.get(i + 1).and_then(Option::as_ref) {
-            let v: Vec<f32> = match b {
-                BendSpec::Named(n) => Bend::Named(*n)
-                    .joints()
-                    .iter()
-                    .map(|&v| f32::from(v))
-                    .collect(),
-                BendSpec::Numbers(v) => v.clone(),
+            let joints: [f32; 3];
+            let v: &[f32] = match b {
+                BendSpec::Named(n) => {
+                    joints = Bend::Named(*n).joints().map(f32::from);
+                    &joints
+                }
+                BendSpec::Numbers(v) => v,
             };
             if v.len() < 3 {
                 return Err(HandshapeError::BadVector {
