@@ -6,7 +6,7 @@ use std::sync::{Arc, Mutex};
 use glam::Quat;
 use signcast_sigml::document::HandConfig;
 
-use crate::handshape::{Hands, ShapeSpec, Side};
+use crate::handshape::{Hands, ShapeParams, ShapeSpec, Side};
 use crate::skeleton::{Hand, Skeleton};
 
 /// Gives finger rotations for hand configurations.
@@ -26,6 +26,8 @@ struct Made {
     /// The configuration it was made for: later ones are compared with it field by field
     /// ([`ShapeSpec::same`]), cheaper than building and comparing their specs.
     cfg: HandConfig,
+    /// Its parameters (`None`: the tables could not make it), the same for the other hand.
+    params: Option<ShapeParams>,
     fingers: Vec<Quat>,
 }
 
@@ -107,18 +109,26 @@ impl FingerShaper {
             return self.rest(hand);
         }
         let made = self.made.as_ref().and_then(|m| m.lock().ok());
-        if let Some(made) = &made
-            && let Some(m) = made
-                .iter()
-                .find(|m| m.hand == hand && ShapeSpec::same(&m.cfg, cfg))
-        {
-            return m.fingers.clone();
+        // The other hand's shape for the same configuration (a symmetric sign's) lends its
+        // parameters: only the rig's rotations are made again.
+        let mut params = None;
+        if let Some(made) = &made {
+            for m in made.iter() {
+                if m.hand == hand {
+                    if ShapeSpec::same(&m.cfg, cfg) {
+                        return m.fingers.clone();
+                    }
+                } else if params.is_none() && ShapeSpec::same(&m.cfg, cfg) {
+                    params = m.params;
+                }
+            }
         }
-        let fingers = self.shapes.make(hand, &ShapeSpec::of(cfg));
+        let (fingers, params) = self.shapes.make(hand, cfg, params);
         if let Some(mut made) = made {
             made.push(Made {
                 hand,
                 cfg: cfg.clone(),
+                params,
                 fingers: fingers.clone(),
             });
         }
@@ -127,21 +137,31 @@ impl FingerShaper {
 }
 
 impl Shapes {
-    fn make(&self, hand: Hand, spec: &ShapeSpec) -> Vec<Quat> {
+    /// `hand`'s rotations for `cfg`, from `params` when they are known already, and the
+    /// parameters they were made from.
+    fn make(
+        &self,
+        hand: Hand,
+        cfg: &HandConfig,
+        params: Option<ShapeParams>,
+    ) -> (Vec<Quat>, Option<ShapeParams>) {
         let h = hand.index();
         let mut out = self.rest[h].clone();
         let Some(hs) = &self.hands else {
-            return out;
+            return (out, None);
+        };
+        let params = match params.map_or_else(|| hs.spec_params(&ShapeSpec::of(cfg)), Ok) {
+            Ok(p) => p,
+            Err(e) => {
+                tracing::debug!("handshape fallback to rest: {e}");
+                return (out, None);
+            }
         };
         let mut rotations = [Quat::IDENTITY; 19];
-        match hs.shape_into(spec, side(hand), &mut rotations) {
-            Ok(()) => {
-                for &(k, pos) in &self.slots[h] {
-                    out[pos] = rotations[k];
-                }
-            }
-            Err(e) => tracing::debug!("handshape fallback to rest: {e}"),
+        hs.pose_into(&params, side(hand), &mut rotations);
+        for &(k, pos) in &self.slots[h] {
+            out[pos] = rotations[k];
         }
-        out
+        (out, Some(params))
     }
 }

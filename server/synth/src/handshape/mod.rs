@@ -289,7 +289,8 @@ impl Hands {
         self.spec_params(&ShapeSpec::of(config))
     }
 
-    fn spec_params(&self, spec: &ShapeSpec) -> Result<ShapeParams, HandshapeError> {
+    /// [`Hands::params`] of a configuration's handshape part.
+    pub fn spec_params(&self, spec: &ShapeSpec) -> Result<ShapeParams, HandshapeError> {
         params::compute(&self.tables, &self.index, &spec.0, Some(&self.rest))
     }
 
@@ -298,8 +299,14 @@ impl Hands {
         let mut pose = HandPose {
             rotations: [Quat::IDENTITY; 19],
         };
-        self.rig(side).pose_into(params, &mut pose.rotations);
+        self.pose_into(params, side, &mut pose.rotations);
         pose
+    }
+
+    /// [`Hands::pose`]'s rotations written into `rotations` (the caller's: a pose is not
+    /// copied on its way out).
+    pub fn pose_into(&self, params: &ShapeParams, side: Side, rotations: &mut [Quat; 19]) {
+        self.rig(side).pose_into(params, rotations);
     }
 
     /// [`Hands::params`] then [`Hands::pose`].
@@ -309,24 +316,7 @@ impl Hands {
 
     /// [`Hands::hand_pose`] of a configuration's handshape part.
     pub fn shape_pose(&self, spec: &ShapeSpec, side: Side) -> Result<HandPose, HandshapeError> {
-        let mut pose = HandPose {
-            rotations: [Quat::IDENTITY; 19],
-        };
-        self.shape_into(spec, side, &mut pose.rotations)?;
-        Ok(pose)
-    }
-
-    /// [`Hands::shape_pose`]'s rotations written into `rotations` (the caller's: a pose is not
-    /// copied on its way out).
-    pub fn shape_into(
-        &self,
-        spec: &ShapeSpec,
-        side: Side,
-        rotations: &mut [Quat; 19],
-    ) -> Result<(), HandshapeError> {
-        self.rig(side)
-            .pose_into(&self.spec_params(spec)?, rotations);
-        Ok(())
+        Ok(self.pose(&self.spec_params(spec)?, side))
     }
 
     /// The rest handshape (config's wait gesture), for the start and end of a clip.
