@@ -213,9 +213,15 @@ impl BlendLanes {
     /// in a vector. The operations of glam's `Quat` blend and `normalize` in their order, so
     /// the same bits (its dot product sums `(x² + z²) + (y² + w²)`).
     fn at(&self, s: Vec4) -> [Vec4; 4] {
+        transposed(self.lanes_at(s))
+    }
+
+    /// [`BlendLanes::at`] as it is before it is written out joint by joint: their x's, y's,
+    /// z's and w's each a vector ([`lanes`] of the joints `at` gives, bit for bit).
+    fn lanes_at(&self, s: Vec4) -> [Vec4; 4] {
         let [x, y, z, w] = [0, 1, 2, 3].map(|c| self.from[c] + self.delta[c] * s);
         let len = ((x * x + z * z) + (y * y + w * w)).sqrt();
-        transposed([x / len, y / len, z / len, w / len])
+        [x / len, y / len, z / len, w / len]
     }
 }
 
@@ -441,23 +447,59 @@ impl Item {
                 let inv = start.rot.inverse();
                 let mut p = pool.pop().unwrap_or_else(empty_pose);
                 let mut fresh = true;
+                let joints = start.fingers.len();
                 for (part, &keeps) in parts.iter().zip(keeps_fingers) {
                     // A part that leaves the handshape as it started changes no finger: its
                     // fingers are not even evaluated.
                     let changes_fingers = fingers && !keeps;
-                    eval_items_in(part, t, Some(start), &mut p, pool, changes_fingers);
+                    // A stroke blending the handshape alone gives its fingers in lanes as the
+                    // blend makes them, not written out joint by joint to be gathered again.
+                    let blend = match changes_fingers.then(|| active(part, t)).flatten() {
+                        Some((_, Item::Stroke(s), at)) => {
+                            s.blend_at(at, joints).map(|b| (s, at, b))
+                        }
+                        _ => None,
+                    };
+                    match blend {
+                        Some((s, at, _)) => s.eval_in(at, &mut p, false),
+                        None => eval_items_in(part, t, Some(start), &mut p, pool, changes_fingers),
+                    }
                     out.wrist += p.wrist - start.wrist;
                     out.rot = (p.rot * inv) * out.rot;
-                    if changes_fingers && p.fingers != start.fingers {
-                        add_change(
-                            &mut out.fingers,
-                            &p.fingers,
-                            &start.fingers,
-                            start_lanes,
-                            fresh,
-                        );
-                        fresh = false;
-                    }
+                    let changed = match blend {
+                        // The same test as the joints' below, four joints at a time.
+                        Some((_, _, (lanes, s))) => {
+                            let same = lanes
+                                .iter()
+                                .zip(start_lanes)
+                                .all(|(l, f)| l.lanes_at(s) == *f);
+                            if !same {
+                                let fours = lanes.iter().map(|l| l.lanes_at(s));
+                                add_fours(
+                                    &mut out.fingers,
+                                    joints,
+                                    fours,
+                                    &[],
+                                    &start.fingers,
+                                    start_lanes,
+                                    fresh,
+                                );
+                            }
+                            !same
+                        }
+                        None if changes_fingers && p.fingers != start.fingers => {
+                            add_change(
+                                &mut out.fingers,
+                                &p.fingers,
+                                &start.fingers,
+                                start_lanes,
+                                fresh,
+                            );
+                            true
+                        }
+                        None => false,
+                    };
+                    fresh &= !changed;
                 }
                 pool.push(p);
                 if fingers && fresh {
@@ -487,21 +529,34 @@ fn add_change(
     start_lanes: &[[Vec4; 4]],
     fresh: bool,
 ) {
+    let fours = part.chunks_exact(4).map(lanes);
+    add_fours(out, part.len(), fours, part, start, start_lanes, fresh);
+}
+
+/// [`add_change`] of a part of `part_len` joints given as their fours' lanes (`part_fours`)
+/// and, past its whole fours, joint by joint (`part`, its joints from the first; a part
+/// given in whole fours alone leaves it empty).
+fn add_fours(
+    out: &mut Vec<Quat>,
+    part_len: usize,
+    part_fours: impl Iterator<Item = [Vec4; 4]>,
+    part: &[Quat],
+    start: &[Quat],
+    start_lanes: &[[Vec4; 4]],
+    fresh: bool,
+) {
     if fresh {
         // Mostly the length the last key left.
         out.resize(start.len(), Quat::IDENTITY);
-        let reached = part.len().min(start.len());
+        let reached = part_len.min(start.len());
         out[reached..].copy_from_slice(&start[reached..]);
     }
-    let n = out.len().min(part.len()).min(start.len());
+    let n = out.len().min(part_len).min(start.len());
     let whole = n - n % 4;
     let (out, rest) = out[..n].split_at_mut(whole);
-    let fours = out
-        .chunks_exact_mut(4)
-        .zip(part.chunks_exact(4))
-        .zip(start_lanes);
-    let add = |f: &mut [Quat], p: &[Quat], s: [Vec4; 4], now: [Vec4; 4]| {
-        let change = lane_product_conjugate(lanes(p), s);
+    let fours = out.chunks_exact_mut(4).zip(part_fours).zip(start_lanes);
+    let add = |f: &mut [Quat], p: [Vec4; 4], s: [Vec4; 4], now: [Vec4; 4]| {
+        let change = lane_product_conjugate(p, s);
         for (q, c) in f.iter_mut().zip(transposed(lane_product(change, now))) {
             *q = Quat::from_vec4(c);
         }
@@ -518,7 +573,8 @@ fn add_change(
             add(f, p, s, now);
         }
     }
-    for ((f, p), s) in rest.iter_mut().zip(&part[whole..]).zip(&start[whole..]) {
+    let part_rest = part.get(whole..).unwrap_or_default();
+    for ((f, p), s) in rest.iter_mut().zip(part_rest).zip(&start[whole..]) {
         let now = if fresh { *s } else { *f };
         *f = (*p * s.inverse()) * now;
     }
@@ -940,15 +996,49 @@ impl Stroke {
         self.eval_in(t, out, true);
     }
 
-    /// [`Stroke::eval_into`], leaving `out.fingers` as it is without `fingers`.
-    fn eval_in(&self, t: f32, out: &mut HandPose, fingers: bool) {
+    /// The normalised time at `t` and the way covered by then.
+    fn progress(&self, t: f32) -> (f32, f32) {
         let span = self.t1 - self.t0;
         let u = if span > 1e-6 {
             ((t - self.t0) / span).clamp(0.0, 1.0)
         } else {
             1.0
         };
-        let s = self.profile.at(u);
+        (u, self.profile.at(u))
+    }
+
+    /// How far a handshape change has got at normalised time `u`, the wrist having gone `s`.
+    /// Inlined, as `Profile::fingers` is into it: a call from `eval_in` saved and restored its
+    /// registers around it.
+    #[inline(always)]
+    fn finger_progress(&self, u: f32, s: f32) -> Vec4 {
+        // A handshape changing on the way leads the wrist; one changing in place keeps the
+        // move's profile (measured on `temple`, `welcome`, `quote`).
+        Vec4::splat(if self.lead || self.travels() {
+            self.profile.fingers().at(u)
+        } else {
+            s
+        })
+    }
+
+    /// The lanes of a stroke's handshape change over `joints` joints in whole fours, with no
+    /// fingers played, and its progress at `t`: [`BlendLanes::lanes_at`] of them are the
+    /// fingers `eval_in` writes, four joints at a time.
+    fn blend_at(&self, t: f32, joints: usize) -> Option<(&[BlendLanes], Vec4)> {
+        let FingerChange::Blend { to, lanes } = &self.fingers else {
+            return None;
+        };
+        let whole = joints.is_multiple_of(4) && self.from.fingers.len().min(to.len()) == joints;
+        if !whole || matches!(self.path, Path::Fingers { .. }) {
+            return None;
+        }
+        let (u, s) = self.progress(t);
+        Some((lanes, self.finger_progress(u, s)))
+    }
+
+    /// [`Stroke::eval_into`], leaving `out.fingers` as it is without `fingers`.
+    fn eval_in(&self, t: f32, out: &mut HandPose, fingers: bool) {
+        let (u, s) = self.progress(t);
         // What does not move is not blended: a blend of equal values differs from them by
         // rounding, and a hold would tremble by that much.
         let mut wrist = if self.from.wrist == self.to_wrist {
@@ -978,14 +1068,7 @@ impl Stroke {
                     out.fingers.extend_from_slice(&self.from.fingers);
                 }
                 FingerChange::Blend { to, lanes } => {
-                    // A handshape changing on the way leads the wrist; one changing in place
-                    // keeps the move's profile (measured on `temple`, `welcome`, `quote`).
-                    let s = if self.lead || self.travels() {
-                        self.profile.fingers().at(u)
-                    } else {
-                        s
-                    };
-                    let s = Vec4::splat(s);
+                    let s = self.finger_progress(u, s);
                     // Mostly the length the last key left: nothing to do but overwrite.
                     let joints = self.from.fingers.len().min(to.len());
                     out.fingers.resize(joints, Quat::IDENTITY);

@@ -230,6 +230,8 @@ impl Profile {
     /// targetted or lax one (measured on every sign of the corpus, `about` and `see` alike:
     /// 58 % of the change in the first frame of a lax transition, 26 % in a targetted one,
     /// where the wrist has gone 4 %; and on `coolie`'s posture change), as the wrist otherwise.
+    /// Inlined: a call from `Stroke::eval_in` saved and restored the caller's registers.
+    #[inline]
     pub fn fingers(self) -> Profile {
         // The plain tables by variant: comparing their entries is for capped ones only.
         match self {
