@@ -126,22 +126,60 @@ impl Spec {
     }
 
     /// Whether `a` and `b` agree in every field [`Spec::from_config`] reads, so give the same
-    /// spec: checked without building either spec (and its vectors).
+    /// spec: checked without building either spec (and its vectors). `a` is taken apart whole,
+    /// so a field added to `HandConfig` does not compile until it is placed here as read or not.
     pub fn same_config(a: &HandConfig, b: &HandConfig) -> bool {
-        a.handshape == b.handshape
-            && a.second_handshape == b.second_handshape
-            && a.splay == b.splay
-            && a.mainbend == b.mainbend
-            && a.second_mainbend == b.second_mainbend
-            && a.thumbpos == b.thumbpos
-            && a.second_thumbpos == b.second_thumbpos
-            && a.ceeopening == b.ceeopening
-            && a.second_ceeopening == b.second_ceeopening
-            && a.specialfingers == b.specialfingers
-            && a.exempteddigits == b.exempteddigits
-            && a.bend == b.bend
-            && a.thumbenclosed == b.thumbenclosed
-            && a.thumbbetween == b.thumbbetween
+        let HandConfig {
+            handshape,
+            second_handshape,
+            splay,
+            mainbend,
+            second_mainbend,
+            thumbpos,
+            second_thumbpos,
+            ceeopening,
+            second_ceeopening,
+            specialfingers,
+            exempteddigits,
+            bend,
+            thumbenclosed,
+            thumbbetween,
+            // Not read by `from_config`.
+            opposedfinger: _,
+            successivefingers: _,
+            extfidir: _,
+            second_extfidir: _,
+            abs_extfidir: _,
+            rel_extfidir: _,
+            approx_extfidir: _,
+            palmor: _,
+            second_palmor: _,
+            abs_palmor: _,
+            rel_palmor: _,
+            approx_palmor: _,
+            bodypart: _,
+            side: _,
+            approx_shape: _,
+            contactpair: _,
+            contactkind: _,
+            second_contactpair: _,
+            second_contactkind: _,
+            thumbcontact: _,
+        } = a;
+        *handshape == b.handshape
+            && *second_handshape == b.second_handshape
+            && *splay == b.splay
+            && *mainbend == b.mainbend
+            && *second_mainbend == b.second_mainbend
+            && *thumbpos == b.thumbpos
+            && *second_thumbpos == b.second_thumbpos
+            && *ceeopening == b.ceeopening
+            && *second_ceeopening == b.second_ceeopening
+            && *specialfingers == b.specialfingers
+            && *exempteddigits == b.exempteddigits
+            && *bend == b.bend
+            && *thumbenclosed == b.thumbenclosed
+            && *thumbbetween == b.thumbbetween
     }
 
     /// COMMON's wait-gesture hand: flat, every finger joint bent one unit, the thumb vector
