@@ -625,7 +625,6 @@ fn lane_product_conjugate(l: [Vec4; 4], r: [Vec4; 4]) -> [Vec4; 4] {
 fn fix_fingers(f: &[Quat], e: &[Quat], s: &[Quat]) -> Vec<Quat> {
     let n = f.len().min(e.len()).min(s.len());
     let whole = n - n % 4;
-    let lanes = |q: &[Quat]| transposed([0, 1, 2, 3].map(|k| Vec4::from(q[k])));
     // Written over a copy of `f` (no room to check and no length to keep at each four).
     let mut out = f[..n].to_vec();
     let (four, rest) = out.split_at_mut(whole);
